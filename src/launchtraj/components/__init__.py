@@ -1,0 +1,1 @@
+"""OpenMDAO components: thin, vectorized wrappers over the kernels in launchtraj.physics."""

@@ -1,0 +1,1 @@
+"""Pure numpy kernels: each returns values and analytic partials, complex-step safe."""

@@ -1,0 +1,61 @@
+"""One-line analytic-partials check for any launchtraj component.
+
+Each test module that covers components lists ``PARTIALS_CASES`` (seeded, physically meaningful
+inputs) and runs them with ``assert_partials``; ``test_partials_coverage.py`` fails when a
+component class of the package appears in no module's ``PARTIALS_CASES``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+import openmdao.api as om
+
+
+@dataclass
+class PartialsCase:
+    """A component class, its options and the input values at which its partials are checked."""
+
+    comp: type
+    inputs: dict
+    options: dict = field(default_factory=dict)
+    label: str = ""
+
+    @property
+    def id(self) -> str:
+        return f"{self.comp.__name__}{'-' + self.label if self.label else ''}"
+
+
+def assert_partials(case: PartialsCase, rtol: float = 1e-8) -> dict:
+    """Compare the analytic partials with complex step; fail on any mismatch or empty data.
+
+    Each sub-jacobian must match to ``rtol`` relative to its largest complex-step entry (entries
+    far below that scale are compared absolutely at ``rtol`` times the scale).
+    """
+    prob = om.Problem(reports=False)
+    prob.model.add_subsystem("comp", case.comp(**case.options), promotes=["*"])
+    prob.setup(force_alloc_complex=True)
+    for name, val in case.inputs.items():
+        prob.set_val(name, val)
+    prob.run_model()
+    data = prob.check_partials(method="cs", out_stream=None)
+    sub = data.get("comp", {})
+    assert sub, f"{case.id}: check_partials returned no data"
+    checked = 0
+    for (of, wrt), d in sub.items():
+        fwd = np.atleast_1d(d["J_fwd"]).astype(float)
+        ref = np.atleast_1d(d["J_fd"]).astype(float)
+        scale = max(np.max(np.abs(ref)), np.max(np.abs(fwd)), 1e-300)
+        err = np.max(np.abs(fwd - ref))
+        assert err <= rtol * scale or err < 1e-14, (
+            f"{case.id}: d{of}/d{wrt} analytic vs complex step: max error {err:.3e} "
+            f"at scale {scale:.3e}")
+        checked += np.count_nonzero(ref)
+    assert checked > 0, f"{case.id}: every checked partial is zero; the inputs are not seeded"
+    return sub
+
+
+def seeded(rng: np.random.Generator, low, high, shape):
+    """Uniform random values in [low, high): reproducible, non-trivial inputs."""
+    return rng.uniform(low, high, size=shape)
