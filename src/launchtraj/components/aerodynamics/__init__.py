@@ -1,0 +1,1 @@
+"""Aerodynamic components: dynamic pressure, table coefficients, drag and lift."""
