@@ -1,0 +1,1 @@
+"""Propulsion components: thrust and mass flow."""
