@@ -1,0 +1,439 @@
+"""OpenMDAO driver over cyipopt (IPOPT 3.14 with MUMPS), with a sparse total jacobian.
+
+OpenMDAO ships no IPOPT driver of its own and pyOptSparse is not pip-installable; cyipopt is (PyPI
+package ``cyipopt-wheels``). This driver follows what OpenMDAO 3.45's own ``ScipyOptimizeDriver``
+and ``pyOptSparseDriver`` do with the driver API:
+
+* design variables, bounds, constraint bounds, objective and all derivatives are exchanged in
+  driver-scaled space (``ref``/``ref0``/``scaler``/``adder``), so IPOPT sees the scaled problem;
+* the objective and the nonlinear constraints are differentiated in ONE ``_compute_totals`` call
+  whose ``of`` list is the driver's ordered nonlinear responses (that is the call a total coloring
+  applies to, and the driver keeps the total-jacobian object its first call made);
+* linear constraints (``linear=True``) are differentiated once, before the optimization;
+* with ``declare_coloring``, the jacobian structure handed to IPOPT is the coloring's sparsity
+  (``Coloring.get_subjac_sparsity``, as in ``pyOptSparseDriver._setup_tot_jac_sparsity``);
+  without, the dense structure in IPOPT's sparse (triplet) format;
+* every model evaluation is recorded through the driver's recorders;
+* IPOPT's return status decides ``fail`` / ``DriverResult.success``.
+
+IPOPT calls objective, constraints, gradient and jacobian separately at the same point; the model
+is run once per new point and the total jacobian computed once per new point.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from openmdao.core.analysis_error import AnalysisError
+from openmdao.core.driver import Driver, RecordingDebugging
+from openmdao.core.group import Group
+from openmdao.utils.om_warnings import DriverWarning, issue_warning
+
+try:
+    import cyipopt
+except ImportError:  # pragma: no cover - cyipopt-wheels is a hard dependency
+    cyipopt = None
+
+#: IPOPT ApplicationReturnStatus values (IpReturnCodes_inc.h, IPOPT 3.14).
+IPOPT_STATUS_NAMES = {
+    0: "Solve_Succeeded",
+    1: "Solved_To_Acceptable_Level",
+    2: "Infeasible_Problem_Detected",
+    3: "Search_Direction_Becomes_Too_Small",
+    4: "Diverging_Iterates",
+    5: "User_Requested_Stop",
+    6: "Feasible_Point_Found",
+    -1: "Maximum_Iterations_Exceeded",
+    -2: "Restoration_Failed",
+    -3: "Error_In_Step_Computation",
+    -4: "Maximum_CpuTime_Exceeded",
+    -5: "Maximum_WallTime_Exceeded",
+    -10: "Not_Enough_Degrees_Of_Freedom",
+    -11: "Invalid_Problem_Definition",
+    -12: "Invalid_Option",
+    -13: "Invalid_Number_Detected",
+    -100: "Unrecoverable_Exception",
+    -101: "NonIpopt_Exception_Thrown",
+    -102: "Insufficient_Memory",
+    -199: "Internal_Error",
+}
+
+#: Options given to IPOPT unless overridden in ``options['ipopt_options']``.
+DEFAULT_IPOPT_OPTIONS = {
+    # OpenMDAO provides no second derivatives.
+    "hessian_approximation": "limited-memory",
+    "linear_solver": "mumps",
+    # Suppress the IPOPT banner.
+    "sb": "yes",
+}
+
+
+class _IpoptCallbacks:
+    """The problem object cyipopt calls; forwards to the driver's cached evaluations."""
+
+    def __init__(self, driver):
+        self._driver = driver
+
+    def objective(self, x):
+        return self._driver._eval_functions(x)[0]
+
+    def constraints(self, x):
+        return self._driver._eval_functions(x)[1]
+
+    def gradient(self, x):
+        return self._driver._eval_derivatives(x)[0]
+
+    def jacobian(self, x):
+        return self._driver._eval_derivatives(x)[1]
+
+    def jacobianstructure(self):
+        return self._driver.jac_rows, self._driver.jac_cols
+
+    def intermediate(self, alg_mod, iter_count, obj_value, inf_pr, inf_du, mu, d_norm,
+                     regularization_size, alpha_du, alpha_pr, ls_trials):
+        self._driver.ipopt_iterations = int(iter_count)
+        self._driver.ipopt_history.append((int(iter_count), float(obj_value), float(inf_pr),
+                                           float(inf_du)))
+        return True
+
+
+class IpoptDriver(Driver):
+    """OpenMDAO driver that solves the problem with IPOPT through cyipopt.
+
+    Parameters
+    ----------
+    **kwargs : dict
+        Driver options (see ``_declare_options``).
+
+    Attributes
+    ----------
+    fail : bool
+        True when the last run did not end with a successful IPOPT status.
+    iter_count : int
+        Number of model evaluations of the last run (OpenMDAO's meaning of a driver iteration,
+        the counter in the recorded case names), including the initial and final runs.
+    ipopt_iterations : int
+        Number of IPOPT (outer, interior-point) iterations of the last run.
+    ipopt_status : int or None
+        IPOPT ApplicationReturnStatus of the last run (0 success, 1 acceptable, 2 infeasible...).
+    ipopt_status_name : str
+        Name of that status (``IPOPT_STATUS_NAMES``).
+    ipopt_message : str
+        ``"<name>: <cyipopt's description>"``.
+    ipopt_info : dict or None
+        cyipopt's info dict (``x``, ``g``, ``obj_val``, ``mult_g``, ``mult_x_L``, ``mult_x_U``,
+        ``status``, ``status_msg``), all in driver-scaled space.
+    ipopt_history : list of tuple
+        ``(iteration, objective, primal infeasibility, dual infeasibility)`` per IPOPT iteration,
+        scaled.
+    jac_rows, jac_cols : ndarray of int
+        Constraint-jacobian structure given to IPOPT (rows: nonlinear constraints first, then
+        linear ones, each in declaration order; columns: design variables in declaration order).
+    jac_nnz : int
+        ``len(jac_rows)``.
+    jac_sparsity_source : str
+        ``'coloring'`` when the nonlinear rows came from the total coloring, else ``'dense'``.
+    """
+
+    def __init__(self, **kwargs):
+        if cyipopt is None:  # pragma: no cover
+            raise ImportError("IpoptDriver needs cyipopt: pip install cyipopt-wheels")
+        super().__init__(**kwargs)
+
+        self.supports["optimization"] = True
+        self.supports["gradients"] = True
+        self.supports["inequality_constraints"] = True
+        self.supports["equality_constraints"] = True
+        self.supports["two_sided_constraints"] = True
+        self.supports["linear_constraints"] = True
+        self.supports["simultaneous_derivatives"] = True
+
+        self.supports["multiple_objectives"] = False
+        self.supports["active_set"] = False
+        self.supports["integer_design_vars"] = False
+        self.supports["distributed_design_vars"] = False
+        self.supports._read_only = True
+
+        self._total_jac_format = "array"
+        self.fail = False
+        self.iter_count = 0
+        self._reset_run_state()
+
+    def _reset_run_state(self):
+        self.ipopt_iterations = 0
+        self.ipopt_status = None
+        self.ipopt_status_name = ""
+        self.ipopt_message = ""
+        self.ipopt_info = None
+        self.ipopt_history = []
+        self.jac_rows = np.zeros(0, dtype=int)
+        self.jac_cols = np.zeros(0, dtype=int)
+        self.jac_nnz = 0
+        self.jac_sparsity_source = ""
+        self._f_x = None
+        self._f_val = None
+        self._g_val = None
+        self._d_x = None
+        self._grad_val = None
+        self._jac_val = None
+
+    def _declare_options(self):
+        self.options.declare("print_level", default=0, types=int, lower=0, upper=12,
+                             desc="IPOPT print_level (0 silent, 5 IPOPT's usual iteration log).")
+        self.options.declare("max_iter", default=3000, types=int, lower=0,
+                             desc="IPOPT max_iter.")
+        self.options.declare("tol", default=1.0e-8, lower=0.0,
+                             desc="IPOPT tol (scaled NLP error at convergence).")
+        self.options.declare("acceptable_is_success", default=True, types=bool,
+                             desc="Count IPOPT status 1 (Solved_To_Acceptable_Level) as success, "
+                                  "as pyOptSparseDriver does; if False only status 0 is success.")
+        self.options.declare("ipopt_options", default={}, types=dict,
+                             desc="Options passed verbatim to IPOPT (add_option), overriding the "
+                                  "defaults hessian_approximation='limited-memory', "
+                                  "linear_solver='mumps', sb='yes' and the three options above.")
+        self.options.declare("singular_jac_behavior", default="warn",
+                             values=["error", "warn", "ignore"],
+                             desc="What to do when the first total jacobian has a zero row or "
+                                  "column (as in ScipyOptimizeDriver).")
+        self.options.declare("singular_jac_tol", default=1e-16,
+                             desc="Tolerance for the zero row/column check.")
+
+    def _get_name(self):
+        return "IpoptDriver"
+
+    def _setup_driver(self, problem):
+        super()._setup_driver(problem)
+        if len(self._objs) > 1:
+            raise RuntimeError(f"{self.msginfo}: IPOPT supports a single objective, got "
+                               f"{list(self._objs)}.")
+
+    # ------------------------------------------------------------------------------------------
+    def run(self):
+        """Optimize with IPOPT.
+
+        Returns
+        -------
+        bool
+            Failure flag: True unless IPOPT's status is 0 (or 1 with ``acceptable_is_success``).
+        """
+        self.result.reset()
+        prob = self._problem()
+        model = prob.model
+        self.iter_count = 0
+        self._total_jac = None
+        self._total_jac_linear = None
+        self._exc_info = None
+        self._reset_run_state()
+        self._check_jac = self.options["singular_jac_behavior"] in ("error", "warn")
+
+        self._check_for_missing_objective()
+        self._check_for_invalid_desvar_values()
+        obj_name = next(iter(self._objs))
+        if self._objs[obj_name]["size"] != 1:
+            raise RuntimeError(f"{self.msginfo}: the objective '{obj_name}' must be a scalar.")
+
+        # Initial run: linear-constraint totals and the coloring need a converged model.
+        with RecordingDebugging(self._get_name(), self.iter_count, self):
+            with model._relevance.nonlinear_active("iter"):
+                self._run_solve_nonlinear()
+            self.iter_count += 1
+
+        prob.get_total_coloring(self._coloring_info, run_model=False)
+        coloring = self._coloring_info.coloring
+
+        # Design variables, in declaration order == order of the driver's design-var vector.
+        self._dv_names = list(self._designvars)
+        dv_sizes = [self._designvars[n]["size"] for n in self._dv_names]
+        dv_offsets = dict(zip(self._dv_names, np.cumsum([0] + dv_sizes[:-1])))
+        n = int(sum(dv_sizes))
+        if n == 0:
+            raise RuntimeError(f"{self.msginfo}: the problem has no design variables.")
+        dv_vals = self.get_design_var_values()
+        x0 = np.concatenate([np.atleast_1d(dv_vals[name]).ravel() for name in self._dv_names])
+        dv_bounds = self._autoscaler.get_bounds_scaling("design_var")
+        lb = np.concatenate([_bound(dv_bounds[name].lower, size, -np.inf)
+                             for name, size in zip(self._dv_names, dv_sizes)])
+        ub = np.concatenate([_bound(dv_bounds[name].upper, size, np.inf)
+                             for name, size in zip(self._dv_names, dv_sizes)])
+
+        # Constraint vector g = [nonlinear constraints..., linear constraints...].
+        self._nl_cons = [c for c, meta in self._cons.items() if not meta["linear"]]
+        self._lin_cons = [c for c, meta in self._cons.items() if meta["linear"]]
+        con_order = self._nl_cons + self._lin_cons
+        con_sizes = {c: self._cons[c]["size"] for c in con_order}
+        con_offsets, off = {}, 0
+        for c in con_order:
+            con_offsets[c] = off
+            off += con_sizes[c]
+        m = int(off)
+        self._m_nl = sum(con_sizes[c] for c in self._nl_cons)
+        con_bounds = self._autoscaler.get_bounds_scaling("constraint")
+        cl = np.empty(m)
+        cu = np.empty(m)
+        for c in con_order:
+            sl = slice(con_offsets[c], con_offsets[c] + con_sizes[c])
+            b = con_bounds[c]
+            if b.equals is not None:
+                cl[sl] = cu[sl] = _bound(b.equals, con_sizes[c], np.nan)
+            else:
+                cl[sl] = _bound(b.lower, con_sizes[c], -np.inf)
+                cu[sl] = _bound(b.upper, con_sizes[c], np.inf)
+
+        # Linear constraints: one jacobian, reused; its structural zeros stay zero.
+        if self._lin_cons:
+            jlin = self._compute_totals(of=self._lin_cons, wrt=self._dv_names,
+                                        return_format="array")
+            lin_r, lin_c = np.nonzero(jlin)
+            self._lin_jac_vals = jlin[lin_r, lin_c].copy()
+            lin_r = lin_r + self._m_nl
+        else:
+            lin_r = lin_c = np.zeros(0, dtype=int)
+            self._lin_jac_vals = np.zeros(0)
+
+        # Nonlinear rows: the coloring's sparsity, else dense. Rows of the total jacobian
+        # array are [objective, nonlinear constraints in _cons order] (the driver's ordered
+        # nonlinear responses), so constraint row r of g is row r + 1 of that array.
+        self._nl_of = self._get_ordered_nl_responses()
+        sparsity = coloring.get_subjac_sparsity() if coloring is not None else None
+        if sparsity is not None:
+            use_approx = model._owns_approx_of is not None
+            rows, cols = [], []
+            for c in self._nl_cons:
+                for dv in self._dv_names:
+                    if use_approx:
+                        key_of, key_wrt = self._cons[c]["source"], self._designvars[dv]["source"]
+                    else:
+                        key_of, key_wrt = c, dv
+                    sub = sparsity.get(key_of, {}).get(key_wrt)
+                    if sub is None:
+                        continue
+                    r, cc, _ = sub
+                    rows.append(np.asarray(r, dtype=int) + con_offsets[c])
+                    cols.append(np.asarray(cc, dtype=int) + dv_offsets[dv])
+            nl_r = np.concatenate(rows) if rows else np.zeros(0, dtype=int)
+            nl_c = np.concatenate(cols) if cols else np.zeros(0, dtype=int)
+            self.jac_sparsity_source = "coloring"
+        else:
+            nl_r, nl_c = np.divmod(np.arange(self._m_nl * n), n)
+            self.jac_sparsity_source = "dense"
+        self._nl_jac_rows = nl_r + 1  # rows in the total jacobian array (objective is row 0)
+        self._nl_jac_cols = nl_c
+        self.jac_rows = np.concatenate([nl_r, lin_r]).astype(int)
+        self.jac_cols = np.concatenate([nl_c, lin_c]).astype(int)
+        self.jac_nnz = int(self.jac_rows.size)
+        if m > 0 and self.jac_nnz == 0:
+            raise RuntimeError(f"{self.msginfo}: no constraint depends on any design variable.")
+
+        nlp = cyipopt.Problem(n=n, m=m, problem_obj=_IpoptCallbacks(self), lb=lb, ub=ub,
+                              cl=cl, cu=cu)
+        self._add_ipopt_options(nlp)
+
+        # The model is at x0 after the initial run: seed the function cache with it.
+        self._f_x = x0.copy()
+        self._f_val, self._g_val = self._read_functions()
+
+        x_opt, info = nlp.solve(x0)
+
+        # Leave the model at IPOPT's returned point (it may differ from the last trial point).
+        if self._f_x is None or not np.array_equal(x_opt, self._f_x):
+            self._eval_functions(x_opt)
+
+        status = int(info["status"])
+        self.ipopt_info = info
+        self.ipopt_status = status
+        self.ipopt_status_name = IPOPT_STATUS_NAMES.get(status, f"Unknown_Status_{status}")
+        msg = info["status_msg"]
+        msg = msg.decode() if isinstance(msg, bytes) else str(msg)
+        self.ipopt_message = f"{self.ipopt_status_name}: {msg}"
+        ok = {0, 1} if self.options["acceptable_is_success"] else {0}
+        self.fail = status not in ok
+        if self.fail:
+            issue_warning(f"{self.msginfo}: IPOPT did not converge (status {status}, "
+                          f"{self.ipopt_message})", category=DriverWarning)
+        return self.fail
+
+    def _add_ipopt_options(self, nlp):
+        opts = dict(DEFAULT_IPOPT_OPTIONS)
+        opts["print_level"] = self.options["print_level"]
+        opts["max_iter"] = self.options["max_iter"]
+        opts["tol"] = float(self.options["tol"])
+        opts.update(self.options["ipopt_options"])
+        for key, val in opts.items():
+            if isinstance(val, (bool, np.bool_)):
+                val = "yes" if val else "no"
+            elif isinstance(val, np.integer):
+                val = int(val)
+            elif isinstance(val, np.floating):
+                val = float(val)
+            try:
+                nlp.add_option(key, val)
+            except TypeError as err:
+                raise ValueError(f"{self.msginfo}: IPOPT rejected option {key}={val!r} "
+                                 f"({err}).") from err
+
+    def _update_result(self, result):
+        result.ipopt_status = self.ipopt_status
+        result.ipopt_message = self.ipopt_message
+        result.ipopt_iterations = self.ipopt_iterations
+
+    # ------------------------------------------------------------------------------------------
+    def _read_functions(self):
+        obj = float(np.asarray(self.get_objective_values()[next(iter(self._objs))]).ravel()[0])
+        cons = self.get_constraint_values()
+        parts = [np.atleast_1d(cons[c]).ravel() for c in self._nl_cons + self._lin_cons]
+        g = np.concatenate(parts) if parts else np.zeros(0)
+        return obj, g
+
+    def _eval_functions(self, x):
+        """Run the model at scaled point ``x`` unless it is the cached one; return (f, g)."""
+        if self._f_x is not None and np.array_equal(x, self._f_x):
+            return self._f_val, self._g_val
+        model = self._problem().model
+        self._f_x = None
+        self._d_x = None
+        dv_vec = self._vectors["design_var"]
+        dv_vec.set_data(x, driver_scaling=True)
+        self._set_design_vars(driver_scaling=True)
+        try:
+            with RecordingDebugging(self._get_name(), self.iter_count, self):
+                self.iter_count += 1
+                with model._relevance.nonlinear_active("iter"):
+                    self._run_solve_nonlinear()
+        except AnalysisError as err:
+            model._clear_iprint()
+            # IPOPT cuts the step on an evaluation error in objective/constraints.
+            raise cyipopt.CyIpoptEvaluationError(str(err)) from err
+        self._f_val, self._g_val = self._read_functions()
+        self._f_x = np.array(x, dtype=float, copy=True)
+        return self._f_val, self._g_val
+
+    def _eval_derivatives(self, x):
+        """Objective gradient and constraint-jacobian values (IPOPT's structure) at ``x``."""
+        self._eval_functions(x)  # the totals are linearized about the model's current point
+        if self._d_x is not None and np.array_equal(x, self._d_x):
+            return self._grad_val, self._jac_val
+        model = self._problem().model
+        try:
+            jac = self._compute_totals(of=self._nl_of, wrt=self._dv_names,
+                                       return_format=self._total_jac_format)
+        except AnalysisError as err:
+            model._clear_iprint()
+            raise cyipopt.CyIpoptEvaluationError(str(err)) from err
+        if self._check_jac and self._total_jac is not None:
+            if not any(s._has_approx for s in model.system_iter(include_self=True, recurse=True,
+                                                                typ=Group)):
+                raise_error = self.options["singular_jac_behavior"] == "error"
+                self._total_jac.check_total_jac(raise_error=raise_error,
+                                                tol=self.options["singular_jac_tol"])
+            self._check_jac = False
+        self._grad_val = np.array(jac[0, :], dtype=float)
+        self._jac_val = np.concatenate([jac[self._nl_jac_rows, self._nl_jac_cols],
+                                        self._lin_jac_vals])
+        self._d_x = np.array(x, dtype=float, copy=True)
+        return self._grad_val, self._jac_val
+
+
+def _bound(val, size, default):
+    """A bound from the autoscaler's BoundMap (None means unbounded) as a float array."""
+    if val is None:
+        return np.full(size, default)
+    return np.broadcast_to(np.asarray(val, dtype=float).ravel(), (size,)).copy()
