@@ -1,0 +1,1 @@
+"""Orbital-element components (osculating Keplerian orbit)."""
