@@ -1,0 +1,1 @@
+"""Atmosphere components: exponential and standard atmospheres, Mach number."""
