@@ -39,8 +39,9 @@ class Var:
         OpenMDAO units string.
     desc : str
         One-line description.
-    val : float
-        Default value (physically meaningful, used for setup-time structure probing).
+    val : float or array_like
+        Default value, scalar or of the per-node shape (physically meaningful: it is also used
+        to probe the kernel's partials structure at setup).
     shape : tuple
         Per-node shape, ``()`` for a scalar per node.
     static : bool
@@ -52,7 +53,7 @@ class Var:
     name: str
     units: str | None
     desc: str
-    val: float = 1.0
+    val: float | tuple = 1.0
     shape: tuple = ()
     static: bool = False
     rate_of: str | None = None
@@ -90,12 +91,12 @@ class KernelComponent(om.ExplicitComponent):
         for var in self.inputs:
             rows = 1 if var.static else nn
             tags = ["dymos.static_target"] if var.static else []
-            self.add_input(var.name, val=var.val, shape=(rows, *var.shape), units=var.units,
-                           desc=var.desc, tags=tags)
+            self.add_input(var.name, val=np.broadcast_to(var.val, (rows, *var.shape)),
+                           units=var.units, desc=var.desc, tags=tags)
         for var in self.outputs:
             tags = [f"dymos.state_rate_source:{var.rate_of}"] if var.rate_of else []
-            self.add_output(var.name, val=var.val, shape=(nn, *var.shape), units=var.units,
-                            desc=var.desc, tags=tags)
+            self.add_output(var.name, val=np.broadcast_to(var.val, (nn, *var.shape)),
+                            units=var.units, desc=var.desc, tags=tags)
 
     def setup_partials(self):
         nn = self.options["num_nodes"]
@@ -107,7 +108,8 @@ class KernelComponent(om.ExplicitComponent):
             r_blk, c_blk = np.divmod(np.arange(o.size * i.size), i.size)
             node = np.arange(nn)[:, None]
             rows = (node * o.size + r_blk).ravel()
-            cols = (c_blk + (0 if i.static else node * i.size)).ravel()
+            cols = np.broadcast_to(c_blk + (0 if i.static else node * i.size),
+                                   (nn, o.size * i.size)).ravel()
             self.declare_partials(of, wrt, rows=rows, cols=cols)
 
     def compute(self, inputs, outputs):
@@ -131,7 +133,8 @@ class KernelComponent(om.ExplicitComponent):
 
     def _partial_pairs(self):
         """The (output, input) pairs the kernel returns, probed once at the default inputs."""
-        probe = {v.name: np.full((1, *v.shape), float(v.val)) for v in self.inputs}
+        probe = {v.name: np.broadcast_to(np.asarray(v.val, dtype=float), (1, *v.shape)).copy()
+                 for v in self.inputs}
         with np.errstate(all="ignore"):
             _, jac = self.kernel(probe, derivs=True)
         names_in = {v.name for v in self.inputs}
