@@ -222,7 +222,9 @@ class _ChainComp(om.ExplicitComponent):
         outputs["d"] = inputs["x"][:-1] + inputs["x"][1:]
 
 
-def test_coloring_gives_ipopt_the_true_sparsity():
+@pytest.mark.parametrize("min_improve_pct", [5.0, 101.0])
+def test_coloring_gives_ipopt_the_true_sparsity(min_improve_pct):
+    """With 101 % the coloring is computed, then deactivated: its sparsity is still used."""
     n = 50
     w = np.linspace(1.0, 3.0, n)
     prob = om.Problem(reports=False)
@@ -240,11 +242,12 @@ def test_coloring_gives_ipopt_the_true_sparsity():
     model.add_constraint("d", lower=-100.0)           # inactive, but its 2(n-1) entries count
     model.add_constraint("s", upper=100.0, linear=True)  # inactive linear row, 2 entries
     prob.driver = IpoptDriver()
-    prob.driver.declare_coloring()
+    prob.driver.declare_coloring(min_improve_pct=min_improve_pct)
     prob.setup()
     result = prob.run_driver()
 
     assert result.success, prob.driver.ipopt_message
+    assert (prob.driver._coloring_info.coloring is None) == (min_improve_pct > 100.0)
     np.testing.assert_allclose(prob.get_val("x"), -w, rtol=1e-6)
     np.testing.assert_allclose(prob.get_val("f")[0], -w.sum(), rtol=1e-7)
 

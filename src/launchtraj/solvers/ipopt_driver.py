@@ -154,6 +154,7 @@ class IpoptDriver(Driver):
         self.supports._read_only = True
 
         self._total_jac_format = "array"
+        self._coloring_sparsity = None
         self.fail = False
         self.iter_count = 0
         self._reset_run_state()
@@ -205,6 +206,18 @@ class IpoptDriver(Driver):
         if len(self._objs) > 1:
             raise RuntimeError(f"{self.msginfo}: IPOPT supports a single objective, got "
                                f"{list(self._objs)}.")
+        self._setup_tot_jac_sparsity()
+
+    def _setup_tot_jac_sparsity(self, coloring=None):
+        """Keep the total-jacobian sparsity of a (static or freshly computed) coloring.
+
+        OpenMDAO calls this after computing a dynamic coloring, also when the coloring is then
+        deactivated for saving too few solves (``min_improve_pct``); its sparsity is still the
+        true one and is what IPOPT gets.
+        """
+        coloring = coloring if coloring is not None else self._get_static_coloring()
+        self._coloring_sparsity = coloring.get_subjac_sparsity() if coloring is not None \
+            else None
 
     # ------------------------------------------------------------------------------------------
     def run(self):
@@ -293,7 +306,10 @@ class IpoptDriver(Driver):
         # array are [objective, nonlinear constraints in _cons order] (the driver's ordered
         # nonlinear responses), so constraint row r of g is row r + 1 of that array.
         self._nl_of = self._get_ordered_nl_responses()
-        sparsity = coloring.get_subjac_sparsity() if coloring is not None else None
+        if coloring is not None:
+            sparsity = coloring.get_subjac_sparsity()
+        else:
+            sparsity = self._coloring_sparsity
         if sparsity is not None:
             use_approx = model._owns_approx_of is not None
             rows, cols = [], []
