@@ -26,6 +26,8 @@ from dataclasses import dataclass
 import numpy as np
 import openmdao.api as om
 
+from launchtraj.variables import SHARED_INPUT_DEFAULTS
+
 
 @dataclass(frozen=True)
 class Var:
@@ -91,7 +93,7 @@ class KernelComponent(om.ExplicitComponent):
         for var in self.inputs:
             rows = 1 if var.static else nn
             tags = ["dymos.static_target"] if var.static else []
-            self.add_input(var.name, val=np.broadcast_to(var.val, (rows, *var.shape)),
+            self.add_input(var.name, val=np.broadcast_to(self._default(var), (rows, *var.shape)),
                            units=var.units, desc=var.desc, tags=tags)
         for var in self.outputs:
             tags = [f"dymos.state_rate_source:{var.rate_of}"] if var.rate_of else []
@@ -130,6 +132,17 @@ class KernelComponent(om.ExplicitComponent):
     # ------------------------------------------------------------------ helpers
     def _gather(self, inputs) -> dict:
         return {var.name: inputs[var.name] for var in self.inputs}
+
+    def _default(self, var: Var):
+        """The shared default of a promoted-by-name input, else the component's own."""
+        if var.name not in SHARED_INPUT_DEFAULTS:
+            return var.val
+        units, val = SHARED_INPUT_DEFAULTS[var.name]
+        if units != var.units:
+            raise ValueError(f"{type(self).__name__}: input {var.name!r} declared in "
+                             f"{var.units!r}, but the library spells it in {units!r} "
+                             "(launchtraj.variables)")
+        return val
 
     def _partial_pairs(self):
         """The (output, input) pairs the kernel returns, probed once at the default inputs."""

@@ -1,0 +1,5 @@
+import sys
+
+from launchtraj.cli import main
+
+sys.exit(main())

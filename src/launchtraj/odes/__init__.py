@@ -1,0 +1,1 @@
+"""ODE groups assembled from the components, one per phase kind."""
