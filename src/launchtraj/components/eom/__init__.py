@@ -1,0 +1,1 @@
+"""Equations of motion, steering (wind-frame forces) and altitude components."""

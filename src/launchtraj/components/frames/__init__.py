@@ -1,0 +1,1 @@
+"""Conversions between the spherical rotating state and the inertial Cartesian state."""

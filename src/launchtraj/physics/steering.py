@@ -1,0 +1,111 @@
+"""Wind-frame force components from thrust, drag, lift and the steering angles.
+
+The spherical EOM (``eom3d_spherical``) takes the non-gravitational force as components along
+the relative velocity (``force_along``), normal to it in the vertical plane towards increasing
+flight-path angle (``force_normal``) and horizontal to the right, towards increasing heading
+(``force_lateral``). Two steering parametrizations produce them:
+
+pitch / yaw
+    Thrust axis at elevation ``pitch`` above the local horizontal and azimuth ``yaw`` clockwise
+    from north. With d = yaw - heading, its direction cosines in the wind frame are::
+
+        u_along   = cos(pitch) cos(gam) cos(d) + sin(pitch) sin(gam)
+        u_normal  = sin(pitch) cos(gam) - cos(pitch) sin(gam) cos(d)
+        u_lateral = cos(pitch) sin(d)
+
+    Lift acts along the normal axis only (signed, as in seed eq 6.4): exact when the thrust axis
+    lies in the vertical plane of the velocity (yaw = heading), the case of the seed's guidance
+    laws; with a yaw offset the aerodynamic side force is neglected.
+
+angle of attack / bank
+    Thrust at total angle of attack ``angle_of_attack`` from the velocity, the plane of thrust and
+    velocity rotated by ``bank_angle`` from the vertical plane (positive to the right); lift lies
+    in the same plane::
+
+        force_along   = T cos(alpha) - D
+        force_normal  = (T sin(alpha) + L) cos(bank)
+        force_lateral = (T sin(alpha) + L) sin(bank)
+
+    Regular at alpha = 0 (no arccos of a direction cosine).
+"""
+
+import numpy as np
+
+
+def pitch_yaw(inputs, derivs):
+    """Wind-frame forces for thrust steered by pitch and yaw (module docstring)."""
+    thrust = inputs["thrust"]
+    drag = inputs["drag"]
+    lift = inputs["lift"]
+    th = inputs["pitch"]
+    gam = inputs["flight_path_angle"]
+    d = inputs["yaw"] - inputs["heading"]
+    st, ct = np.sin(th), np.cos(th)
+    sg, cg = np.sin(gam), np.cos(gam)
+    sd, cd = np.sin(d), np.cos(d)
+    u_a = ct * cg * cd + st * sg
+    u_n = st * cg - ct * sg * cd
+    u_l = ct * sd
+    out = {
+        "force_along": thrust * u_a - drag,
+        "force_normal": thrust * u_n + lift,
+        "force_lateral": thrust * u_l,
+    }
+    if not derivs:
+        return out, None
+    one = np.ones_like(u_a)
+    da_dd = -thrust * ct * cg * sd
+    dn_dd = thrust * ct * sg * sd
+    dl_dd = thrust * ct * cd
+    jac = {
+        ("force_along", "thrust"): u_a,
+        ("force_along", "drag"): -one,
+        ("force_along", "pitch"): thrust * (-st * cg * cd + ct * sg),
+        ("force_along", "flight_path_angle"): thrust * (-ct * sg * cd + st * cg),
+        ("force_along", "yaw"): da_dd,
+        ("force_along", "heading"): -da_dd,
+        ("force_normal", "thrust"): u_n,
+        ("force_normal", "lift"): one,
+        ("force_normal", "pitch"): thrust * (ct * cg + st * sg * cd),
+        ("force_normal", "flight_path_angle"): thrust * (-st * sg - ct * cg * cd),
+        ("force_normal", "yaw"): dn_dd,
+        ("force_normal", "heading"): -dn_dd,
+        ("force_lateral", "thrust"): u_l,
+        ("force_lateral", "pitch"): -thrust * st * sd,
+        ("force_lateral", "yaw"): dl_dd,
+        ("force_lateral", "heading"): -dl_dd,
+    }
+    return out, jac
+
+
+def alpha_bank(inputs, derivs):
+    """Wind-frame forces for thrust at angle of attack and bank (module docstring)."""
+    thrust = inputs["thrust"]
+    drag = inputs["drag"]
+    lift = inputs["lift"]
+    alpha = inputs["angle_of_attack"]
+    bank = inputs["bank_angle"]
+    sa, ca = np.sin(alpha), np.cos(alpha)
+    sb, cb = np.sin(bank), np.cos(bank)
+    f_perp = thrust * sa + lift
+    out = {
+        "force_along": thrust * ca - drag,
+        "force_normal": f_perp * cb,
+        "force_lateral": f_perp * sb,
+    }
+    if not derivs:
+        return out, None
+    jac = {
+        ("force_along", "thrust"): ca,
+        ("force_along", "drag"): -np.ones_like(ca),
+        ("force_along", "angle_of_attack"): -thrust * sa,
+        ("force_normal", "thrust"): sa * cb,
+        ("force_normal", "lift"): cb,
+        ("force_normal", "angle_of_attack"): thrust * ca * cb,
+        ("force_normal", "bank_angle"): -f_perp * sb,
+        ("force_lateral", "thrust"): sa * sb,
+        ("force_lateral", "lift"): sb,
+        ("force_lateral", "angle_of_attack"): thrust * ca * sb,
+        ("force_lateral", "bank_angle"): f_perp * cb,
+    }
+    return out, jac
