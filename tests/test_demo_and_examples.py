@@ -1,0 +1,55 @@
+"""The main job (launchtraj demo) and every example run, and agree with independent numbers."""
+
+import runpy
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from launchtraj import demo
+from launchtraj.constants import EARTH, G0
+
+EXAMPLES = sorted((Path(__file__).parents[1] / "examples").rglob("*.py"))
+
+
+def test_demo_rows_match_hand_computed_physics():
+    rows = demo.run(check=True)
+    check = rows.pop()
+    # The whole assembled ODE: analytic partials equal complex step.
+    assert check["max_partials_rel_error"] < 1e-10
+    first = rows[0]
+    # Seed eq 6.22-6.23 at the demo's first point: T = G0 Isp mdot - A_e p.
+    assert first["thrust"] == pytest.approx(G0 * 400.0 * 1990.0 - 10.0 * first["pressure"],
+                                            rel=1e-12)
+    # Drag D = 0.5 rho v^2 Cd S (seed eq 6.20-6.21).
+    v = demo.SPEEDS[0]
+    assert first["drag"] == pytest.approx(
+        0.5 * first["density"] * v**2 * first["drag_coefficient"] * 37.5, rel=1e-12)
+    # Point-mass gravity at 700 km.
+    assert rows[-1]["gravity"] == pytest.approx(EARTH.mu / (EARTH.radius + 700e3) ** 2,
+                                                rel=1e-12)
+
+
+def test_demo_command_exit_code_and_table():
+    out = subprocess.run([sys.executable, "-m", "launchtraj", "demo"], capture_output=True,
+                         text=True, check=False)
+    assert out.returncode == 0, out.stderr
+    assert "max relative error" in out.stdout
+    assert len([ln for ln in out.stdout.splitlines() if ln[:7].strip().replace(".", "")
+                .isdigit()]) == demo.ALTITUDES_KM.size
+
+
+def test_examples_are_all_covered():
+    assert {p.name for p in EXAMPLES} == {"ascent_ode_point.py"}
+
+
+def test_example_ascent_ode_point():
+    """Zero angle of attack (gravity turn): v' = (T - D)/m + (w^2 r - g) sin(gamma)."""
+    prob = runpy.run_path(str(EXAMPLES[0]))["main"]()
+    g = prob.get_val
+    expected = ((g("thrust") - g("drag")) / g("mass")
+                + (EARTH.rotation_rate**2 * g("radius") - g("gravity"))
+                * np.sin(g("flight_path_angle")))
+    np.testing.assert_allclose(g("speed_rate"), expected, rtol=1e-12)
