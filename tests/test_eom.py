@@ -244,7 +244,7 @@ def test_spherical_eom_matches_inertial_cartesian_dynamics():
         chain = (np.sum(jac.get((k, "position"), zero) * vel, axis=1)
                  + np.sum(jac.get((k, "velocity"), zero) * acc, axis=1)
                  + jac.get((k, "time"), 0.0))
-        np.testing.assert_allclose(chain, expected, rtol=1e-8, atol=1e-14, err_msg=k)
+        np.testing.assert_allclose(chain, expected, rtol=1e-11, atol=1e-16, err_msg=k)
 
 
 # --------------------------------------------------------------------------- vacuum coasts
