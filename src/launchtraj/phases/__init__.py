@@ -1,0 +1,33 @@
+"""Dymos phase builders, one per guidance law of the seed (section 6.1)."""
+
+from launchtraj.phases.builders import (
+                                        bilinear_tangent_phase,
+                                        exponential_decay_phase,
+                                        gravity_turn_phase,
+                                        linear_pitch_over_phase,
+                                        vertical_liftoff_phase,
+)
+from launchtraj.phases.common import (
+                                        STATE_UNITS,
+                                        STATES_2D,
+                                        STATES_VERTICAL,
+                                        PhaseEstimate,
+                                        make_transcription,
+                                        set_phase_guess,
+                                        state_scaling,
+)
+
+__all__ = [
+                                        "STATES_2D",
+                                        "STATES_VERTICAL",
+                                        "STATE_UNITS",
+                                        "PhaseEstimate",
+                                        "bilinear_tangent_phase",
+                                        "exponential_decay_phase",
+                                        "gravity_turn_phase",
+                                        "linear_pitch_over_phase",
+                                        "make_transcription",
+                                        "set_phase_guess",
+                                        "state_scaling",
+                                        "vertical_liftoff_phase",
+]

@@ -1,0 +1,117 @@
+"""Shared pieces of the guidance-law phase builders: estimates, scaling, transcriptions."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import dymos as dm
+
+from launchtraj.constants import EARTH, Planet
+
+STATE_UNITS = {"radius": "m", "longitude": "rad", "speed": "m/s",
+               "flight_path_angle": "rad", "mass": "kg"}
+"""Units of every state of the phase ODEs."""
+
+STATES_2D = ("radius", "longitude", "speed", "flight_path_angle", "mass")
+STATES_VERTICAL = ("radius", "speed", "mass")
+
+# Vehicle quantities every ODE takes as static inputs (seed table 4 plus the Cd scale factor).
+VEHICLE_PARAMETERS = {"isp": "s", "mass_flow_max": "kg/s", "nozzle_exit_area": "m**2",
+                      "engine_count": None, "reference_area": "m**2",
+                      "drag_coefficient_scale": None}
+
+# Smallest state spans used for scaling: below these a phase's change is noise, and a span of
+# zero (a state that stays constant in the estimate) must not give an infinite scaler.
+_MIN_SPAN = {"radius": 100.0, "longitude": 1.0e-3, "speed": 10.0,
+             "flight_path_angle": 0.05, "mass": 1.0e3}
+
+
+@dataclass
+class PhaseEstimate:
+    """Rough values at both ends of a phase: the source of its scaling and initial guess.
+
+    Attributes
+    ----------
+    t_initial, duration : float
+        Phase start time and duration [s].
+    initial, final : dict
+        State values at the ends, SI units (keys from ``STATE_UNITS``).
+    duration_bounds : tuple
+        Bounds on the free duration [s].
+    parameters : dict
+        Guidance-law parameter guesses in SI units (rad for angles).
+    """
+
+    t_initial: float
+    duration: float
+    initial: dict
+    final: dict
+    duration_bounds: tuple = (1.0, 1000.0)
+    parameters: dict = field(default_factory=dict)
+
+
+def make_transcription(transcription, num_segments, order):
+    """A Dymos transcription from a name ('radau', 'gauss-lobatto') or a ready instance."""
+    if isinstance(transcription, dm.transcriptions.pseudospectral.pseudospectral_base
+                  .PseudospectralBase):
+        return transcription
+    name = str(transcription).lower().replace("_", "-")
+    if name in ("radau", "radau-ps"):
+        return dm.Radau(num_segments=num_segments, order=order, compressed=True)
+    if name in ("gauss-lobatto", "gl", "lgl"):
+        if order % 2 == 0:
+            raise ValueError(f"Gauss-Lobatto needs an odd order, got {order}")
+        return dm.GaussLobatto(num_segments=num_segments, order=order, compressed=True)
+    raise ValueError(f"unknown transcription {transcription!r}: use 'radau' or 'gauss-lobatto'")
+
+
+def state_scaling(name: str, estimate: PhaseEstimate, planet: Planet = EARTH) -> dict:
+    """ref0/ref/defect_ref of a state from the span of its estimate over the phase.
+
+    Scaled states run over about [0, 1] inside the phase; the defect (state units) is scaled by
+    the same span, so a unit scaled defect is an error the size of the phase's own change.
+    Radius is offset by the planet radius so the scaled value is an altitude fraction.
+    """
+    a, b = estimate.initial[name], estimate.final[name]
+    span = max(abs(b - a), _MIN_SPAN[name])
+    if name == "radius":
+        low = min(a, b) - planet.radius
+        span = max(max(a, b) - planet.radius - low, _MIN_SPAN[name])
+        return {"ref0": planet.radius + low, "ref": planet.radius + low + span,
+                "defect_ref": span}
+    if name == "mass":
+        return {"ref0": 0.0, "ref": max(a, b), "defect_ref": span}
+    if name == "speed":
+        return {"ref0": 0.0, "ref": max(abs(a), abs(b), _MIN_SPAN[name]), "defect_ref": span}
+    return {"ref0": 0.0, "ref": max(abs(a), abs(b), span), "defect_ref": span}
+
+
+def add_states(phase: dm.Phase, names, estimate: PhaseEstimate, planet: Planet = EARTH):
+    """Add the states with units, rate sources (ODE-tagged) and scaling from the estimate."""
+    for name in names:
+        kwargs = state_scaling(name, estimate, planet)
+        lower = {"radius": planet.radius - 1.0, "mass": 1.0, "speed": 0.0}.get(name)
+        phase.add_state(name, units=STATE_UNITS[name], rate_source=f"{name}_rate"
+                        if name != "mass" else "mass_rate", lower=lower,
+                        **kwargs)
+
+
+def add_vehicle_parameters(phase: dm.Phase, vehicle: dict):
+    """Vehicle quantities as fixed static parameters (a trajectory may override them)."""
+    for name, units in VEHICLE_PARAMETERS.items():
+        phase.add_parameter(name, val=vehicle.get(name, 1.0), units=units, opt=False,
+                            static_target=True, targets=[name], include_timeseries=False)
+
+
+def set_phase_guess(phase: dm.Phase, estimate: PhaseEstimate, state_names):
+    """Linear interpolation between the estimate's end values (call after ``setup``)."""
+    phase.set_time_val(initial=estimate.t_initial, duration=estimate.duration, units="s")
+    for name in state_names:
+        phase.set_state_val(name, [estimate.initial[name], estimate.final[name]],
+                            units=STATE_UNITS[name])
+
+
+def time_scaling(estimate: PhaseEstimate) -> dict:
+    """Time option scaling: refs of the size of the estimated start time and duration."""
+    return {"initial_ref": max(estimate.t_initial, 10.0),
+            "duration_ref": max(estimate.duration, 1.0)}
