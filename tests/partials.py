@@ -44,8 +44,9 @@ def assert_partials(case: PartialsCase, rtol: float = 1e-8) -> dict:
     assert sub, f"{case.id}: check_partials returned no data"
     checked = 0
     for (of, wrt), d in sub.items():
-        fwd = np.atleast_1d(d["J_fwd"]).astype(float)
         ref = np.atleast_1d(d["J_fd"]).astype(float)
+        # An undeclared pair has no analytic jacobian: it must be zero by complex step too.
+        fwd = np.atleast_1d(d["J_fwd"]).astype(float) if "J_fwd" in d else np.zeros_like(ref)
         scale = max(np.max(np.abs(ref)), np.max(np.abs(fwd)), 1e-300)
         err = np.max(np.abs(fwd - ref))
         assert err <= rtol * scale or err < 1e-14, (

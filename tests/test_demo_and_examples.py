@@ -11,7 +11,8 @@ import pytest
 from launchtraj import demo
 from launchtraj.constants import EARTH, G0
 
-EXAMPLES = sorted((Path(__file__).parents[1] / "examples").rglob("*.py"))
+EXAMPLES_DIR = Path(__file__).parents[1] / "examples"
+EXAMPLES = sorted(EXAMPLES_DIR.rglob("*.py"))
 
 
 def test_demo_rows_match_hand_computed_physics():
@@ -41,13 +42,16 @@ def test_demo_command_exit_code_and_table():
                 .isdigit()]) == demo.ALTITUDES_KM.size
 
 
-def test_examples_are_all_covered():
-    assert {p.name for p in EXAMPLES} == {"ascent_ode_point.py"}
+def test_every_example_is_run_by_a_test():
+    tests_text = "".join(p.read_text() for p in Path(__file__).parent.glob("test_*.py"))
+    untested = [p.name for p in EXAMPLES if p.name not in tests_text.replace(
+        "test_every_example_is_run_by_a_test", "")]
+    assert not untested, f"examples no test runs: {untested}"
 
 
 def test_example_ascent_ode_point():
     """Zero angle of attack (gravity turn): v' = (T - D)/m + (w^2 r - g) sin(gamma)."""
-    prob = runpy.run_path(str(EXAMPLES[0]))["main"]()
+    prob = runpy.run_path(str(EXAMPLES_DIR / "ascent_ode_point.py"))["main"]()
     g = prob.get_val
     expected = ((g("thrust") - g("drag")) / g("mass")
                 + (EARTH.rotation_rate**2 * g("radius") - g("gravity"))

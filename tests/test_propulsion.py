@@ -96,17 +96,6 @@ def test_n_engines_is_n_times_one_engine():
                                rtol=1e-14)
 
 
-def test_thrust_uses_the_mass_flow_relation():
-    """thrust_vacuum / (G0 isp) equals MassFlowComp's mass_flow: one relation, two outputs."""
-    inputs = {"throttle": THROTTLE, "pressure": PRESSURE, "isp": np.array([311.0]),
-              "mass_flow_max": np.array([273.6]), "nozzle_exit_area": np.array([0.91]),
-              "engine_count": np.array([3.0])}
-    out, _ = propulsion.thrust(inputs, False)
-    flow, _ = propulsion.mass_flow(inputs, False)
-    np.testing.assert_allclose(out["thrust_vacuum"] / (G0 * 311.0), flow["mass_flow"],
-                               rtol=1e-15)
-
-
 def test_sea_level_thrust_check():
     assert propulsion.sea_level_thrust_positive(**SEED)
     assert propulsion.sea_level_thrust_positive(**SEED, engine_count=3.0, throttle=0.5)

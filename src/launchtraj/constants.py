@@ -11,6 +11,9 @@ from dataclasses import dataclass
 G0 = 9.80665
 """Standard gravity [m/s^2], used in T_vac = G0 * Isp * mdot (seed eq 6.23)."""
 
+SEA_LEVEL_PRESSURE = 101325.0
+"""Standard sea-level pressure [Pa]: base of the layered atmosphere, sea-level thrust checks."""
+
 
 @dataclass(frozen=True)
 class Planet:

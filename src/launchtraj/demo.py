@@ -59,9 +59,11 @@ def run(check: bool = True) -> list[dict]:
         worst = 0.0
         for comp in data.values():
             for d in comp.values():
-                ref = np.abs(d["J_fd"]).max()
-                if ref > 0:
-                    worst = max(worst, float(np.abs(d["J_fwd"] - d["J_fd"]).max() / ref))
+                # Relative to the block's scale; a block that is zero both ways scores 0.
+                ref = np.asarray(d["J_fd"])
+                fwd = np.asarray(d["J_fwd"]) if "J_fwd" in d else np.zeros_like(ref)
+                scale = max(np.abs(ref).max(), np.abs(fwd).max(), 1e-300)
+                worst = max(worst, float(np.abs(fwd - ref).max() / scale))
         rows.append({"max_partials_rel_error": worst})
     return rows
 

@@ -5,10 +5,14 @@ and the EOM at once. OpenMDAO then needs one default per promoted name: this tab
 single source, used by ``KernelComponent.setup`` for every input listed here (a component's own
 ``Var.val`` still serves to probe its partials structure). Values are a plausible mid-ascent
 state of a medium launcher, in the units given; a component declaring one of these names in
-other units is an error.
+other units is an error. The table holds per-node inputs and the static vehicle-design inputs
+listed in ``STATIC_INPUTS``; a component whose input of the same name differs in that respect
+(the launch-site ``latitude`` of the vertical rise is static, the 3D state's is per node) keeps
+its own default, since the two can never be promoted together.
 """
 
 SHARED_INPUT_DEFAULTS: dict[str, tuple[str | None, float | tuple]] = {
+    # name: (units, default); per-node inputs above "vehicle design", static ones below
     # states
     "radius": ("m", 6.42e6),
     "longitude": ("rad", 0.01),
@@ -44,7 +48,11 @@ SHARED_INPUT_DEFAULTS: dict[str, tuple[str | None, float | tuple]] = {
     "engine_count": (None, 1.0),
     "drag_coefficient_scale": (None, 1.0),
     "lift_coefficient_scale": (None, 1.0),
-    # phase time
-    "t_phase": ("s", 10.0),
     "t_duration": ("s", 30.0),
+    # phase time (per node)
+    "t_phase": ("s", 10.0),
 }
+
+STATIC_INPUTS = frozenset({"reference_area", "isp", "mass_flow_max", "nozzle_exit_area",
+                           "engine_count", "drag_coefficient_scale", "lift_coefficient_scale",
+                           "t_duration"})

@@ -26,7 +26,7 @@ from dataclasses import dataclass
 import numpy as np
 import openmdao.api as om
 
-from launchtraj.variables import SHARED_INPUT_DEFAULTS
+from launchtraj.variables import SHARED_INPUT_DEFAULTS, STATIC_INPUTS
 
 
 @dataclass(frozen=True)
@@ -42,8 +42,10 @@ class Var:
     desc : str
         One-line description.
     val : float or array_like
-        Default value, scalar or of the per-node shape (physically meaningful: it is also used
-        to probe the kernel's partials structure at setup).
+        Default value, scalar or of the per-node shape. Inputs named in
+        ``launchtraj.variables.SHARED_INPUT_DEFAULTS`` take the shared default instead, so that
+        components promoted together agree; the default actually used is also the point at
+        which the kernel's partials structure is probed at setup (keep it physical).
     shape : tuple
         Per-node shape, ``()`` for a scalar per node.
     static : bool
@@ -127,6 +129,14 @@ class KernelComponent(om.ExplicitComponent):
         outs = {v.name: v for v in self.outputs}
         for (of, wrt), d in jac.items():
             shape = (nn, *outs[of].shape, *ins[wrt].shape)
+            d = np.asarray(d)
+            # Broadcasting aligns from the right: a partial of lower rank than its full shape
+            # (e.g. (nn,) for a (3,) input) would be spread along the wrong axis, so only a
+            # scalar or an array of the full rank is accepted.
+            if d.ndim not in (0, len(shape)):
+                raise ValueError(f"{type(self).__name__}: kernel partial ({of!r}, {wrt!r}) has "
+                                 f"shape {d.shape}; expected a scalar or rank {len(shape)} "
+                                 f"broadcastable to {shape}")
             partials[of, wrt] = np.broadcast_to(d, shape).ravel()
 
     # ------------------------------------------------------------------ helpers
@@ -135,7 +145,7 @@ class KernelComponent(om.ExplicitComponent):
 
     def _default(self, var: Var):
         """The shared default of a promoted-by-name input, else the component's own."""
-        if var.name not in SHARED_INPUT_DEFAULTS:
+        if var.name not in SHARED_INPUT_DEFAULTS or var.static != (var.name in STATIC_INPUTS):
             return var.val
         units, val = SHARED_INPUT_DEFAULTS[var.name]
         if units != var.units:
@@ -146,7 +156,8 @@ class KernelComponent(om.ExplicitComponent):
 
     def _partial_pairs(self):
         """The (output, input) pairs the kernel returns, probed once at the default inputs."""
-        probe = {v.name: np.broadcast_to(np.asarray(v.val, dtype=float), (1, *v.shape)).copy()
+        probe = {v.name: np.broadcast_to(np.asarray(self._default(v), dtype=float),
+                                         (1, *v.shape)).copy()
                  for v in self.inputs}
         with np.errstate(all="ignore"):
             _, jac = self.kernel(probe, derivs=True)

@@ -43,8 +43,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from launchtraj.constants import EARTH, G0
-from launchtraj.physics.atmosphere_table import SEA_LEVEL_PRESSURE, SEED_TABLE_2
+from launchtraj.constants import EARTH, G0, SEA_LEVEL_PRESSURE
+from launchtraj.physics.atmosphere_table import SEED_TABLE_2
 from launchtraj.physics.tables import Pchip1D
 
 GAMMA_SEED = 1.405

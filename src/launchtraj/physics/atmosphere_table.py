@@ -37,6 +37,3 @@ SEED_TABLE_2 = np.array([
     [700.0,     1507.6,   514.08,         0.0],
 ])
 """Seed table 2, shape (21, 4): columns h_i [km], T_i [K], R_i [J/(kg K)], a_i [K/km]."""
-
-SEA_LEVEL_PRESSURE = 101325.0
-"""Pressure at h = 0 [Pa]; the base pressures of the other layers are chained from it."""

@@ -26,16 +26,9 @@ eccentricity_squared (and cos_inclination) are the ones to constrain near those 
 
 import numpy as np
 
+from launchtraj.physics.frames import atan2
+
 TWO_PI = 2.0 * np.pi
-
-
-def _atan2(y, x):
-    """arctan2 that carries complex-step perturbations (numpy's arctan2 rejects complex)."""
-    if np.iscomplexobj(y) or np.iscomplexobj(x):
-        yr, xr = y.real, x.real
-        # first-order term of atan2(yr + i yi, xr + i xi): exact for complex step
-        return np.arctan2(yr, xr) + 1j * (xr * y.imag - yr * x.imag) / (xr * xr + yr * yr)
-    return np.arctan2(y, x)
 
 
 def _angle_0_2pi(angle):
@@ -142,10 +135,10 @@ def cartesian(inputs, derivs, mu, radius_ref):
     x = hx * ey - hy * ex
     big_y = hxy2 * ez - hz * (hx * ex + hy * ey)
     y = big_y / h
-    out["inclination"] = _atan2(hxy, hz)
+    out["inclination"] = atan2(hxy, hz)
     out["cos_inclination"] = hz / h
-    out["raan"] = _angle_0_2pi(_atan2(hx, -hy))
-    out["argument_of_perigee"] = _angle_0_2pi(_atan2(y, x))
+    out["raan"] = _angle_0_2pi(atan2(hx, -hy))
+    out["argument_of_perigee"] = _angle_0_2pi(atan2(y, x))
     if not derivs:
         return out, None
 

@@ -19,9 +19,8 @@ solve with ``sea_level_thrust_positive``.
 
 import numpy as np
 
-from launchtraj.constants import G0
+from launchtraj.constants import G0, SEA_LEVEL_PRESSURE
 
-SEA_LEVEL_PRESSURE = 101325.0
 """Standard sea-level pressure [Pa] (US76), used by the sea-level thrust check."""
 
 

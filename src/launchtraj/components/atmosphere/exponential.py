@@ -1,8 +1,8 @@
 """Exponential atmosphere: density (seed eq 6.12) and pressure with one scale height."""
 
 from launchtraj.components.kernel_component import KernelComponent, Var
+from launchtraj.constants import SEA_LEVEL_PRESSURE
 from launchtraj.physics import atmosphere
-from launchtraj.physics.atmosphere_table import SEA_LEVEL_PRESSURE
 
 
 class ExponentialAtmosphereComp(KernelComponent):
