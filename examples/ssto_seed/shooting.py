@@ -26,7 +26,7 @@ from launchtraj.shooting import (
     optimize,
     propagate,
 )
-from launchtraj.shooting.propagate import DEG
+from launchtraj.shooting.propagate import DEG, final_orbit
 
 TIGHT = FinalConditions.circular_orbit(200e3, tol_speed=1.0, tol_flight_path_angle=0.1 * DEG)
 CASES = {
@@ -39,16 +39,18 @@ CASES = {
 }
 
 
-def _state(fs) -> str:
+def _state(hist) -> str:
+    fs, orb = hist.final_state, final_orbit(hist)
     return (f"h {(fs['radius'] - EARTH.radius) / 1e3:8.3f} km, v {fs['speed']:8.2f} m/s, "
             f"fpa {np.rad2deg(fs['flight_path_angle']):7.3f} deg, "
-            f"lon {np.rad2deg(fs['longitude']):6.3f} deg, m {fs['mass'] / 1e3:7.3f} t")
+            f"lon {np.rad2deg(fs['longitude']):6.3f} deg, m {fs['mass'] / 1e3:7.3f} t; "
+            f"orbit {orb['perigee_altitude'] / 1e3:.1f} x {orb['apogee_altitude'] / 1e3:.1f} km")
 
 
 def main(quick: bool = False) -> dict:
     hist = propagate(SEED_TABLE7_OPTIMUM)
     print("seed table 7 design flown with launchtraj models:")
-    print("  " + _state(hist.final_state))
+    print("  " + _state(hist))
     for p in hist.phases:
         print(f"  {p.name:18s} {p.t_start:7.2f} -> {p.t_end:7.2f} s")
     results = {}
@@ -60,7 +62,7 @@ def main(quick: bool = False) -> dict:
         print(f"  converged {res.converged} (COBYLA: {res.message})")
         print(f"  {res.nfev} evaluations, {res.wall_time:.1f} s wall")
         print(f"  m_p = {res.design.m_p / 1e3:.3f} t (seed: 438.4 t)")
-        print("  " + _state(res.final_state))
+        print("  " + _state(res.history))
         print("  design: " + ", ".join(f"{k} {v:.4g}" for k, v in
                                        res.design.seed_units().items()))
         if quick:

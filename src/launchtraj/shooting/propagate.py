@@ -26,6 +26,7 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 from launchtraj.constants import EARTH, Planet
+from launchtraj.physics import orbit
 from launchtraj.shooting.rhs import STATES_2D, AscentRHS, PitchLaw
 from launchtraj.shooting.vehicle import SEED_SSTO, SingleStageVehicle
 
@@ -321,6 +322,17 @@ def propagate(design: DesignParameters, vehicle: SingleStageVehicle = SEED_SSTO,
     if res.status == 1:
         return fail("bilinear_tangent", f"ground impact at t = {res.t[-1]:.1f} s")
     return hist
+
+
+def final_orbit(hist: ShootingHistory, planet: Planet = EARTH) -> dict:
+    """Osculating orbit of the final state (``physics.orbit.planar``): perigee and apogee
+    altitude [m], eccentricity, semi-major axis [m]."""
+    s = hist.final_state
+    out, _ = orbit.planar({k: np.array([s[k]]) for k in ("radius", "speed",
+                                                         "flight_path_angle")},
+                          False, planet.mu, planet.radius, planet.rotation_rate)
+    return {k: float(out[k][0]) for k in ("perigee_altitude", "apogee_altitude",
+                                          "eccentricity", "semi_major_axis")}
 
 
 def summary(hist: ShootingHistory, planet: Planet = EARTH) -> dict:
