@@ -2,6 +2,8 @@
 seed's table 7 design, energy conservation in vacuum, failure reporting, COBYLA."""
 
 import itertools
+import runpy
+from pathlib import Path
 
 import numpy as np
 import openmdao.api as om
@@ -14,6 +16,7 @@ from launchtraj.components.guidance.linear_pitch_over import LinearPitchOverGuid
 from launchtraj.components.guidance.vertical_liftoff import VerticalLiftoffGuidanceComp
 from launchtraj.constants import EARTH, G0, Planet
 from launchtraj.odes.ascent_2d import Ascent2DODE
+from launchtraj.odes.vertical_rise import VerticalRiseODE
 from launchtraj.shooting import (
     SEED_SSTO,
     SEED_TABLE5_GUESS,
@@ -95,6 +98,24 @@ def test_rhs_matches_ode_group(comp, comp_opts, law_name, params, timing):
         np.testing.assert_allclose(got[i], expected, rtol=1e-12, atol=1e-300, err_msg=name)
 
 
+def test_vertical_rhs_matches_vertical_rise_ode_group():
+    rng = np.random.default_rng(7)
+    r = EARTH.radius + rng.uniform(0.0, 3e3, NN)
+    v = rng.uniform(0.0, 150.0, NN)
+    m = rng.uniform(400e3, 474e3, NN)
+    prob = om.Problem(reports=False)
+    prob.model.add_subsystem("ode", VerticalRiseODE(num_nodes=NN), promotes=["*"])
+    prob.setup()
+    for name, value in {**VEHICLE_INPUTS, "radius": r, "speed": v, "mass": m}.items():
+        prob.set_val(name, value)
+    prob.run_model()
+    rhs = AscentRHS(SEED_SSTO)
+    got = np.array([rhs.vertical(0.0, np.array([r[k], v[k], m[k]])) for k in range(NN)]).T
+    for i, name in enumerate(("radius_rate", "speed_rate", "mass_rate")):
+        np.testing.assert_allclose(got[i], prob.get_val(name), rtol=1e-12, atol=1e-300,
+                                   err_msg=name)
+
+
 def test_vertical_rise_rhs_equals_planar_at_90_degrees():
     """At fpa = pitch = 90 deg the 2D EOM reduces to the vertical rise (radius, speed, mass)."""
     rhs = AscentRHS(SEED_SSTO)
@@ -168,6 +189,21 @@ def test_seed_table7_final_state_is_a_near_orbit(seed_optimum_history):
     assert 2.0 * DEG < fs["longitude"] < 3.5 * DEG
 
 
+def test_whole_flight_interpolation(seed_optimum_history):
+    """ShootingHistory.state/pitch pick the right phase; boundaries come from the later one."""
+    hist = seed_optimum_history
+    gt, btl = hist.phase("gravity_turn"), hist.phase("bilinear_tangent")
+    t = np.array([0.0, 0.5 * (gt.t_start + gt.t_end), btl.t_start, hist.final_time])
+    s = hist.state(t)
+    np.testing.assert_allclose(s[:, 0], hist.phases[0].states[:, 0], rtol=1e-15)
+    np.testing.assert_allclose(s[:, 1], gt.state(t[1])[:, 0], rtol=1e-15)
+    np.testing.assert_allclose(s[:, 2], btl.states[:, 0], rtol=1e-12)
+    np.testing.assert_allclose(s[:, 3], btl.states[:, -1], rtol=1e-12)
+    assert hist.pitch(t)[2] == pytest.approx(btl.pitch()[0], abs=1e-12)
+    with pytest.raises(ValueError, match="outside the flight"):
+        hist.state([hist.final_time + 1.0])
+
+
 def test_integration_tolerance_convergence(seed_optimum_history):
     """A 1 s maximum step (the seed's setting) changes the final state by < 1e-6 relative."""
     fine = propagate(SEED_TABLE7_OPTIMUM, max_step=1.0, dense_output=False).final_state
@@ -231,13 +267,25 @@ def test_speed_targets():
     assert orbit.speed == pytest.approx(7304.58, abs=0.01)
 
 
-def test_cobyla_from_seed_guess_meets_table3_conditions():
-    """COBYLA from seed table 5 with table 3's tolerances (2 km, 500 m/s, 15 deg).
+def test_example_shooting_quick_run_meets_table3_conditions():
+    """examples/ssto_seed/shooting.py, quick mode: COBYLA from seed table 5, table 3 tolerances.
 
-    The loose speed and angle tolerances let the optimizer cut m_p far below the initial 472.6 t;
-    the run measured 66 evaluations, ~4 s, m_p = 370 t (the lower bound of table 5).
+    The loose speed and angle tolerances (500 m/s, 15 deg) let the optimizer cut m_p far below
+    the initial 472.6 t; measured 82 evaluations, ~5 s, m_p = 370 t (table 5's lower bound).
+    The full example (four cases, ~100 s) is reported in docs/shooting.md.
     """
-    res = optimize(SEED_TABLE5_GUESS, maxiter=300)
+    example = Path(__file__).parents[1] / "examples" / "ssto_seed" / "shooting.py"
+    results = runpy.run_path(str(example))["main"](quick=True)
+    assert list(results) == ["table 3, orbit speed"]
+    _check_table3_result(results["table 3, orbit speed"], maxiter=3000)
+
+
+def test_cobyla_default_settings_from_seed_guess():
+    """optimize() defaults (rhobeg 0.05, tol 1e-4): measured 66 evaluations, ~4 s."""
+    _check_table3_result(optimize(SEED_TABLE5_GUESS, maxiter=300), maxiter=300)
+
+
+def _check_table3_result(res, maxiter):
     assert res.converged and res.success
     fs = res.final_state
     target = FinalConditions.circular_orbit(200e3)
@@ -247,4 +295,4 @@ def test_cobyla_from_seed_guess_meets_table3_conditions():
     assert abs(fs["flight_path_angle"]) <= 15.0 * DEG * (1 + tol)
     assert res.design.m_p < SEED_TABLE5_GUESS.m_p - 50e3
     assert fs["mass"] == pytest.approx(SEED_SSTO.dry_mass, rel=1e-9)
-    assert res.nfev <= 300 and res.wall_time > 0.0
+    assert res.nfev <= maxiter and res.wall_time > 0.0

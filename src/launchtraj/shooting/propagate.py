@@ -179,6 +179,36 @@ class ShootingHistory:
                 return p
         raise KeyError(f"phase {name!r} was not flown")
 
+    def state(self, t) -> np.ndarray:
+        """States (5, len(t)) at absolute times over the whole flight (dense output).
+
+        A time on a phase boundary is taken from the later phase (the states are continuous,
+        the pitch is not at the start of the bilinear tangent phase).
+        """
+        t = np.atleast_1d(np.asarray(t, dtype=float))
+        idx = self._phase_index(t)
+        out = np.empty((5, t.size))
+        for k in np.unique(idx):
+            sel = idx == k
+            out[:, sel] = self.phases[k].state(t[sel])
+        return out
+
+    def pitch(self, t) -> np.ndarray:
+        """Pitch [rad] at absolute times over the whole flight (later phase on boundaries)."""
+        t = np.atleast_1d(np.asarray(t, dtype=float))
+        idx = self._phase_index(t)
+        out = np.empty(t.size)
+        for k in np.unique(idx):
+            sel = idx == k
+            out[sel] = self.phases[k].pitch(t[sel])
+        return out
+
+    def _phase_index(self, t):
+        starts = np.array([p.t_start for p in self.phases])
+        if np.any(t < starts[0]) or np.any(t > self.final_time):
+            raise ValueError(f"times outside the flight [{starts[0]}, {self.final_time}] s")
+        return np.searchsorted(starts, t, side="right") - 1
+
     def concatenated(self):
         """(t, states) of all phases joined (phase boundaries appear twice)."""
         return (np.concatenate([p.t for p in self.phases]),
