@@ -68,16 +68,21 @@ def _random_states():
             "mass": RNG.uniform(40e3, 470e3, NN)}
 
 
-@pytest.mark.parametrize("comp, comp_opts, law_name, params, timing", LAWS,
-                         ids=[f"{c[2]}-{i}" for i, c in enumerate(LAWS)])
-def test_rhs_matches_ode_group(comp, comp_opts, law_name, params, timing):
+CASES = [(*law, "standard") for law in LAWS] + [
+    (*LAWS[2], "exponential_a"), (*LAWS[5], "exponential_b")]
+
+
+@pytest.mark.parametrize("comp, comp_opts, law_name, params, timing, atmosphere", CASES,
+                         ids=[f"{c[2]}-{i}-{c[5]}" for i, c in enumerate(CASES)])
+def test_rhs_matches_ode_group(comp, comp_opts, law_name, params, timing, atmosphere):
     """Two wirings of the same kernels (OpenMDAO group, shooting closure) give the same rates."""
     states = _random_states()
     t_start, duration = timing if timing else (0.0, None)
     t = t_start + (RNG.uniform(0.0, duration, NN) if duration else RNG.uniform(0, 200, NN))
     prob = om.Problem(reports=False)
     prob.model.add_subsystem("ode", Ascent2DODE(num_nodes=NN, guidance=comp,
-                                                guidance_options=comp_opts), promotes=["*"])
+                                                guidance_options=comp_opts,
+                                                atmosphere=atmosphere), promotes=["*"])
     prob.setup()
     for name, value in {**VEHICLE_INPUTS, **params}.items():
         prob.set_val(name, value)
@@ -89,7 +94,7 @@ def test_rhs_matches_ode_group(comp, comp_opts, law_name, params, timing):
     prob.run_model()
 
     law = PitchLaw(law_name, t_start, duration, params, comp_opts)
-    f = AscentRHS(SEED_SSTO).planar(law)
+    f = AscentRHS(SEED_SSTO, atmosphere_model=atmosphere).planar(law)
     y = np.vstack([states[n] for n in ("radius", "longitude", "speed", "flight_path_angle",
                                        "mass")])
     got = np.array([f(t[k], y[:, k].copy()) for k in range(NN)]).T
