@@ -229,3 +229,28 @@ def test_transcriptions_agree_on_propellant_mass(solutions):
     # defect placement) land on the same optimum to a fraction of a per mille.
     a, b = (solutions[tx]["propellant_mass"] for tx in ("radau", "gauss-lobatto"))
     assert a == pytest.approx(b, rel=2e-3)
+
+
+def test_fine_grid_optimum_flies_to_the_target_in_the_shooting_propagation():
+    """Second method, end to end: the shooting module (solve_ivp with events, RHS built from
+    the kernels, no Dymos) flies the collocation optimum's design vector through all five
+    phases. ``simulate()`` restarts each phase from its collocated initial state, so this is
+    the stricter check; the mismatch shrinks with the grid (coarse 0.6 km, fine 17 m)."""
+    from launchtraj.shooting import DesignParameters, propagate
+
+    fine = {"liftoff": 3, "pitch_over": 8, "decay": 12, "gravity_turn": 12,
+            "bilinear_tangent": 20}
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        res = ascent.solve(transcription="radau", num_segments=fine, simulate=False)
+    assert res["success"]
+    d = res["design"]
+    design = DesignParameters(d["liftoff_altitude"], d["delta_theta_lpo"],
+                              d["pitch_over_duration"], d["decay_duration"], d["xi"],
+                              d["delta_theta_btl"], d["pitch_final"], res["propellant_mass"])
+    hist = propagate(design, rtol=1e-10)
+    fin = hist.final_state
+    assert fin["radius"] - EARTH.radius == pytest.approx(200e3, abs=100.0)
+    assert fin["speed"] == pytest.approx(CASE.target_speed, abs=1.0)
+    assert np.rad2deg(fin["flight_path_angle"]) == pytest.approx(0.0, abs=0.01)
+    assert hist.final_time == pytest.approx(res["final"]["time"], rel=1e-9)

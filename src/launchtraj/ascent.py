@@ -27,14 +27,22 @@ from launchtraj.phases import (
     set_phase_guess,
     vertical_liftoff_phase,
 )
-from launchtraj.phases.common import STATES_2D, STATES_VERTICAL, VEHICLE_PARAMETERS
+from launchtraj.phases.common import (
+    STATES_2D,
+    STATES_VERTICAL,
+    VEHICLE_PARAMETERS,
+    clustered_segment_ends,
+)
 from launchtraj.solvers import IpoptDriver
 
 PHASES = ("liftoff", "pitch_over", "decay", "gravity_turn", "bilinear_tangent")
 
-COARSE_SEGMENTS = {"liftoff": 3, "pitch_over": 3, "decay": 4, "gravity_turn": 4,
+COARSE_SEGMENTS = {"liftoff": 3, "pitch_over": 4, "decay": 6, "gravity_turn": 6,
                    "bilinear_tangent": 10}
 """Default grid: order 3, the long bilinear-tangent phase gets the most segments."""
+
+CLUSTER = {"pitch_over": 2.0, "decay": 2.0, "gravity_turn": 1.5}
+"""Phases whose segments crowd towards their start, and how much (``clustered_segment_ends``)."""
 
 SEED_SEGMENTS = {"liftoff": 7, "pitch_over": 7, "decay": 7, "gravity_turn": 7,
                  "bilinear_tangent": 20}
@@ -160,7 +168,8 @@ def rough_estimate(case: AscentCase) -> dict[str, PhaseEstimate]:
 
 def build_trajectory(case: AscentCase, estimates: dict, transcription="radau",
                      num_segments: dict | int | None = None, order: int = 3,
-                     atmosphere: str = "standard", drag_table=None) -> dm.Trajectory:
+                     atmosphere: str = "standard", drag_table=None,
+                     cluster: dict | None = None) -> dm.Trajectory:
     """The linked five-phase trajectory with the seed's boundary conditions and design variables.
 
     Linkages: time and radius/speed/mass from the lift-off into the pitch-over (whose initial
@@ -171,6 +180,7 @@ def build_trajectory(case: AscentCase, estimates: dict, transcription="radau",
     lift-off end altitude by a linkage constraint.
     """
     pl, veh = case.planet, case.vehicle
+    cluster = CLUSTER if cluster is None else cluster
     if num_segments is None:
         num_segments = COARSE_SEGMENTS
     segs = num_segments if isinstance(num_segments, dict) else dict.fromkeys(PHASES,
@@ -183,8 +193,12 @@ def build_trajectory(case: AscentCase, estimates: dict, transcription="radau",
     traj = dm.Trajectory()
     phases = {}
     for name in PHASES:
+        ends = None
+        if name in cluster:
+            ends = clustered_segment_ends(segs[name], cluster[name])
         phases[name] = traj.add_phase(name, builders[name](estimates[name], veh,
-                                                           num_segments=segs[name], **common))
+                                                           num_segments=segs[name],
+                                                           segment_ends=ends, **common))
 
     for name, units in VEHICLE_PARAMETERS.items():
         traj.add_parameter(name, val=veh[name], units=units, opt=False, static_target=True)

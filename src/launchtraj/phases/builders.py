@@ -35,11 +35,12 @@ def _ode_kwargs(planet, atmosphere, drag_table):
 
 
 def _phase_2d(estimate, vehicle, guidance, guidance_options, transcription, num_segments,
-              order, planet, atmosphere, drag_table, timed):
+              order, planet, atmosphere, drag_table, timed, segment_ends=None):
     ode_kwargs = _ode_kwargs(planet, atmosphere, drag_table)
     ode_kwargs.update(guidance=guidance, guidance_options=guidance_options or {})
     phase = dm.Phase(ode_class=Ascent2DODE, ode_init_kwargs=ode_kwargs,
-                     transcription=make_transcription(transcription, num_segments, order))
+                     transcription=make_transcription(transcription, num_segments, order,
+                                                                   segment_ends))
     time_kwargs = {}
     if timed:
         # The guidance laws take local phase time and the phase duration (DESIGN.md:
@@ -59,7 +60,8 @@ def _phase_2d(estimate, vehicle, guidance, guidance_options, transcription, num_
 
 def vertical_liftoff_phase(estimate: PhaseEstimate, vehicle: dict, transcription="radau",
                            num_segments: int = 3, order: int = 3, planet: Planet = EARTH,
-                           atmosphere: str = "standard", drag_table=None) -> dm.Phase:
+                           atmosphere: str = "standard", drag_table=None,
+                           segment_ends=None) -> dm.Phase:
     """Vertical lift-off (seed eq 6.5) on the 1D ``VerticalRiseODE``: states radius, speed, mass.
 
     Pitch and flight-path angle stay at 90 deg, longitude is constant; no time targets (the
@@ -68,7 +70,8 @@ def vertical_liftoff_phase(estimate: PhaseEstimate, vehicle: dict, transcription
     """
     phase = dm.Phase(ode_class=VerticalRiseODE,
                      ode_init_kwargs=_ode_kwargs(planet, atmosphere, drag_table),
-                     transcription=make_transcription(transcription, num_segments, order))
+                     transcription=make_transcription(transcription, num_segments, order,
+                                                                   segment_ends))
     phase.set_time_options(units="s", duration_bounds=estimate.duration_bounds,
                            **time_scaling(estimate))
     add_states(phase, STATES_VERTICAL, estimate, planet)
@@ -84,14 +87,16 @@ def vertical_liftoff_phase(estimate: PhaseEstimate, vehicle: dict, transcription
 
 def linear_pitch_over_phase(estimate: PhaseEstimate, vehicle: dict, transcription="radau",
                             num_segments: int = 3, order: int = 3, planet: Planet = EARTH,
-                            atmosphere: str = "standard", drag_table=None) -> dm.Phase:
+                            atmosphere: str = "standard", drag_table=None,
+                           segment_ends=None) -> dm.Phase:
     """Linear pitch-over (seed eq 6.6): alpha from 0 to -delta_theta_lpo over the phase.
 
     Parameter ``delta_theta_lpo`` [rad] (static, design variable, bounds 0.1-8 deg as in seed
     table 5); the duration is the seed's delta_t_lpo.
     """
     phase = _phase_2d(estimate, vehicle, LinearPitchOverGuidanceComp, None, transcription,
-                      num_segments, order, planet, atmosphere, drag_table, timed=True)
+                      num_segments, order, planet, atmosphere, drag_table, timed=True,
+                      segment_ends=segment_ends)
     phase.add_parameter("delta_theta_lpo", val=estimate.parameters.get("delta_theta_lpo",
                                                                        np.deg2rad(1.5)),
                         units="rad", opt=True, lower=np.deg2rad(0.1), upper=np.deg2rad(8.0),
@@ -101,7 +106,7 @@ def linear_pitch_over_phase(estimate: PhaseEstimate, vehicle: dict, transcriptio
 
 def exponential_decay_phase(estimate: PhaseEstimate, vehicle: dict, transcription="radau",
                             num_segments: int = 3, order: int = 3, planet: Planet = EARTH,
-                            atmosphere: str = "standard", drag_table=None,
+                            atmosphere: str = "standard", drag_table=None, segment_ends=None,
                             decay_rate: float = 3.0, normalized: bool = True) -> dm.Phase:
     """Exponential decay of the angle of attack (seed eq 6.7), from -delta_theta_lpo to 0.
 
@@ -112,7 +117,8 @@ def exponential_decay_phase(estimate: PhaseEstimate, vehicle: dict, transcriptio
     """
     phase = _phase_2d(estimate, vehicle, ExponentialDecayGuidanceComp,
                       {"decay_rate": decay_rate, "normalized": normalized}, transcription,
-                      num_segments, order, planet, atmosphere, drag_table, timed=True)
+                      num_segments, order, planet, atmosphere, drag_table, timed=True,
+                      segment_ends=segment_ends)
     phase.add_parameter("delta_theta_lpo", val=estimate.parameters.get("delta_theta_lpo",
                                                                        np.deg2rad(1.5)),
                         units="rad", opt=True, lower=np.deg2rad(0.1), upper=np.deg2rad(8.0),
@@ -122,19 +128,21 @@ def exponential_decay_phase(estimate: PhaseEstimate, vehicle: dict, transcriptio
 
 def gravity_turn_phase(estimate: PhaseEstimate, vehicle: dict, transcription="radau",
                        num_segments: int = 3, order: int = 3, planet: Planet = EARTH,
-                       atmosphere: str = "standard", drag_table=None) -> dm.Phase:
+                       atmosphere: str = "standard", drag_table=None,
+                       segment_ends=None) -> dm.Phase:
     """Gravity turn (seed eq 6.8): pitch = flight-path angle, no time targets, no parameters.
 
     Its end is an event (altitude 50 km in the seed): a final boundary constraint on a free
     duration, added by the trajectory.
     """
     return _phase_2d(estimate, vehicle, GravityTurnGuidanceComp, None, transcription,
-                     num_segments, order, planet, atmosphere, drag_table, timed=False)
+                     num_segments, order, planet, atmosphere, drag_table, timed=False,
+                     segment_ends=segment_ends)
 
 
 def bilinear_tangent_phase(estimate: PhaseEstimate, vehicle: dict, transcription="radau",
                            num_segments: int = 5, order: int = 3, planet: Planet = EARTH,
-                           atmosphere: str = "standard", drag_table=None,
+                           atmosphere: str = "standard", drag_table=None, segment_ends=None,
                            amplitude_base: float = 100.0) -> dm.Phase:
     """Bilinear tangent law (seed eq 6.9) from pitch_initial to pitch_final.
 
@@ -144,7 +152,7 @@ def bilinear_tangent_phase(estimate: PhaseEstimate, vehicle: dict, transcription
     """
     phase = _phase_2d(estimate, vehicle, BilinearTangentGuidanceComp,
                       {"amplitude_base": amplitude_base}, transcription, num_segments, order,
-                      planet, atmosphere, drag_table, timed=True)
+                      planet, atmosphere, drag_table, timed=True, segment_ends=segment_ends)
     par = estimate.parameters
     phase.add_parameter("xi", val=par.get("xi", 0.0), units=None, opt=True, lower=-1.0,
                         upper=1.0, static_target=True, targets=["xi"])

@@ -5,6 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 import dymos as dm
+import numpy as np
 
 from launchtraj.constants import EARTH, Planet
 
@@ -50,18 +51,30 @@ class PhaseEstimate:
     parameters: dict = field(default_factory=dict)
 
 
-def make_transcription(transcription, num_segments, order):
+def clustered_segment_ends(num_segments: int, power: float = 2.0) -> np.ndarray:
+    """Segment ends on [-1, 1] crowded towards the phase start (``power`` > 1).
+
+    Right after lift-off the speed is low and the flight-path angle turns fastest
+    (gamma' ~ -g cos(gamma) / v), so the early phases need their short segments first.
+    """
+    return -1.0 + 2.0 * np.linspace(0.0, 1.0, num_segments + 1) ** power
+
+
+def make_transcription(transcription, num_segments, order, segment_ends=None):
     """A Dymos transcription from a name ('radau', 'gauss-lobatto') or a ready instance."""
     if isinstance(transcription, dm.transcriptions.pseudospectral.pseudospectral_base
                   .PseudospectralBase):
         return transcription
     name = str(transcription).lower().replace("_", "-")
+    kwargs = {"num_segments": num_segments, "order": order, "compressed": True}
+    if segment_ends is not None:
+        kwargs["segment_ends"] = np.asarray(segment_ends, dtype=float)
     if name in ("radau", "radau-ps"):
-        return dm.Radau(num_segments=num_segments, order=order, compressed=True)
+        return dm.Radau(**kwargs)
     if name in ("gauss-lobatto", "gl", "lgl"):
         if order % 2 == 0:
             raise ValueError(f"Gauss-Lobatto needs an odd order, got {order}")
-        return dm.GaussLobatto(num_segments=num_segments, order=order, compressed=True)
+        return dm.GaussLobatto(**kwargs)
     raise ValueError(f"unknown transcription {transcription!r}: use 'radau' or 'gauss-lobatto'")
 
 
