@@ -254,3 +254,18 @@ def test_fine_grid_optimum_flies_to_the_target_in_the_shooting_propagation():
     assert fin["speed"] == pytest.approx(CASE.target_speed, abs=1.0)
     assert np.rad2deg(fin["flight_path_angle"]) == pytest.approx(0.0, abs=0.01)
     assert hist.final_time == pytest.approx(res["final"]["time"], rel=1e-9)
+
+
+def test_fixed_delta_theta_btl_is_the_pitch_step_into_the_bilinear_tangent_phase():
+    step = np.deg2rad(0.9)  # seed table 7
+    case = ascent.AscentCase(design=dict(ascent.SEED_DESIGN, delta_theta_btl_fixed=step))
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        res = ascent.solve(case, simulate=False)
+    assert res["success"], res["ipopt_message"]
+    prob = res["prob"]
+    jump = _ts(prob, "bilinear_tangent", "pitch")[0] - _ts(prob, "gravity_turn", "pitch")[-1]
+    assert jump == pytest.approx(step, abs=1e-9)
+    # The free optimum is 418.2 t; fixing the step costs only tens of kilograms (measured 24).
+    assert res["propellant_mass"] > 417.5e3
+    assert res["final"]["speed"] == pytest.approx(CASE.target_speed, abs=1e-6)

@@ -176,8 +176,8 @@ def build_trajectory(case: AscentCase, estimates: dict, transcription="radau",
     flight-path angle is fixed at 90 deg and longitude at 0), time and all states between the
     2D phases, and delta_theta_btl = pitch_initial(btl) - pitch(gravity-turn end) as a
     bounded linkage constraint (fixed with ``design['delta_theta_btl_fixed']``). h_lo is the
-    trajectory parameter ``liftoff_altitude`` (design variable, 150-300 m) tied to the
-    lift-off end altitude by a linkage constraint.
+    lift-off phase's static parameter ``liftoff_altitude`` (design variable, 150-300 m) tied
+    to the lift-off end altitude by a linkage constraint.
     """
     pl, veh = case.planet, case.vehicle
     cluster = CLUSTER if cluster is None else cluster
