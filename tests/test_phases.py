@@ -269,3 +269,23 @@ def test_fixed_delta_theta_btl_is_the_pitch_step_into_the_bilinear_tangent_phase
     # The free optimum is 418.2 t; fixing the step costs only tens of kilograms (measured 24).
     assert res["propellant_mass"] > 417.5e3
     assert res["final"]["speed"] == pytest.approx(CASE.target_speed, abs=1e-6)
+
+
+def test_total_derivatives_match_finite_differences():
+    """Every objective/constraint vs design-variable block of the linked trajectory, including
+    the static-target parameters, the time targets and the linkages (DESIGN.md: MDAO)."""
+    tiny = {"liftoff": 2, "pitch_over": 2, "decay": 2, "gravity_turn": 2,
+            "bilinear_tangent": 3}
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        prob, _, _ = ascent.build_problem(num_segments=tiny)
+        prob.run_model()
+        data = prob.check_totals(method="fd", form="central", step=1e-6, step_calc="rel_avg",
+                                 out_stream=None, compact_print=True, driver_scaling=False)
+    worst = 0.0
+    for d in data.values():
+        ref = np.abs(d["J_fd"]).max()
+        if ref > 0:
+            worst = max(worst, float(np.abs(d["J_rev"] - d["J_fd"]).max() / ref))
+    assert len(data) > 100
+    assert worst < 1e-4  # measured 2e-6: the central-difference truncation error
