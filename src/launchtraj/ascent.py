@@ -1,17 +1,25 @@
-"""The seed's SSTO ascent as a linked Dymos trajectory of guidance-law phases (seed 6.1, 7.2).
+"""The seed's SSTO ascent as a linked Dymos trajectory (seed 6.1, 7.2 and 9), three plans.
 
-Phases: vertical lift-off to h_lo, linear pitch-over, exponential decay, gravity turn to
-50 km, bilinear tangent to a circular orbit. Design variables are the seed's (table 5/10):
-h_lo, delta_theta_lpo, delta_t_lpo, delta_t_edp, xi, delta_theta_btl, theta_btl_f and the
-propellant mass (through the lift-off mass); the gravity-turn and bilinear-tangent durations
-are free and fixed by their end events (50 km; all propellant burned). Objective: minimum
-propellant mass m0 - m_dry.
+``plan="guidance"`` (default): five guidance-law phases: vertical lift-off to h_lo, linear
+pitch-over, exponential decay, gravity turn to 50 km, bilinear tangent to a circular orbit.
+Design variables are the seed's (table 5/10): h_lo, delta_theta_lpo, delta_t_lpo, delta_t_edp,
+xi, delta_theta_btl, theta_btl_f and the propellant mass (through the lift-off mass); the
+gravity-turn and bilinear-tangent durations are free and fixed by their end events (50 km; all
+propellant burned).
+
+``plan="free_pitch"``: the same vertical lift-off, then ONE 2D phase ``ascent`` to orbit
+insertion with pitch a dynamic control (seed section 9), full throttle. ``plan=
+"free_pitch_throttle"``: the same with throttle a second control in [throttle_min, 1]; the burn
+time is then free, not m_p / mdot.
+
+Every plan: final radius, speed and flight-path angle on the target, final mass = dry mass,
+objective minimum propellant mass m0 - m_dry (the lift-off mass is free).
 """
 
 from __future__ import annotations
 
 import time as _time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import dymos as dm
 import numpy as np
@@ -33,9 +41,17 @@ from launchtraj.phases.common import (
     VEHICLE_PARAMETERS,
     clustered_segment_ends,
 )
+from launchtraj.phases.free_control import free_control_phase
 from launchtraj.solvers import IpoptDriver
 
 PHASES = ("liftoff", "pitch_over", "decay", "gravity_turn", "bilinear_tangent")
+"""Phases of the guidance-law plan."""
+
+FREE_PHASES = ("liftoff", "ascent")
+"""Phases of the free-control plans."""
+
+PLANS = {"guidance": PHASES, "free_pitch": FREE_PHASES, "free_pitch_throttle": FREE_PHASES}
+"""Plan name -> phase names (the last phase ends at orbit insertion)."""
 
 COARSE_SEGMENTS = {"liftoff": 3, "pitch_over": 4, "decay": 6, "gravity_turn": 6,
                    "bilinear_tangent": 10}
@@ -47,6 +63,18 @@ CLUSTER = {"pitch_over": 2.0, "decay": 2.0, "gravity_turn": 1.5}
 SEED_SEGMENTS = {"liftoff": 7, "pitch_over": 7, "decay": 7, "gravity_turn": 7,
                  "bilinear_tangent": 20}
 """Seed section 7.2: LGL order 3, 7 segments per phase, 20 in the bilinear tangent phase."""
+
+FREE_COARSE_SEGMENTS = {"liftoff": 3, "ascent": 20}
+"""Default grid of the free-control plans: order 3, the ascent's segments crowd to its start."""
+
+THROTTLE_COARSE_SEGMENTS = {"liftoff": 3, "ascent": 30}
+"""Default grid of free_pitch_throttle: the throttle's switch to its floor needs more segments
+(20 segments: simulate mismatch 1.6e-3; 30: 1.4e-4)."""
+
+FREE_SEED_SEGMENTS = {"liftoff": 7, "ascent": 48}
+"""About the seed grid's node count (48 = 7 + 7 + 7 + 7 + 20) for the single ascent phase."""
+
+FREE_CLUSTER = {"ascent": 1.5}
 
 SEED_SSTO_VEHICLE = {"isp": 400.0, "mass_flow_max": 1990.0, "nozzle_exit_area": 10.0,
                      "engine_count": 1.0, "reference_area": 37.5,
@@ -72,7 +100,13 @@ def circular_relative_speed(altitude: float, planet: Planet = EARTH) -> float:
 
 @dataclass
 class AscentCase:
-    """Vehicle, target orbit and phase-end event of an SSTO guidance-law ascent."""
+    """Vehicle, target orbit, plan and starting design of an SSTO ascent.
+
+    ``plan``: 'guidance', 'free_pitch' or 'free_pitch_throttle' (``PLANS``). ``throttle_min``:
+    lower bound of the throttle control (free_pitch_throttle only). ``design``: the starting
+    design in the guidance-law parameters (seed table 7 by default); it seeds the rough
+    estimate (scaling) and the shooting propagation of the default initial guess.
+    """
 
     vehicle: dict = field(default_factory=lambda: dict(SEED_SSTO_VEHICLE))
     target_altitude: float = 200.0e3
@@ -81,8 +115,12 @@ class AscentCase:
     gravity_turn_end_altitude: float = 50.0e3
     design: dict = field(default_factory=lambda: dict(SEED_DESIGN))
     planet: Planet = EARTH
+    plan: str = "guidance"
+    throttle_min: float = 0.1
 
     def __post_init__(self):
+        if self.plan not in PLANS:
+            raise ValueError(f"unknown plan {self.plan!r}: use one of {sorted(PLANS)}")
         if self.target_speed is None:
             self.target_speed = circular_relative_speed(self.target_altitude, self.planet)
 
@@ -148,9 +186,16 @@ def rough_estimate(case: AscentCase) -> dict[str, PhaseEstimate]:
     at_po, at_ed, at_gt = state_at(t_po), state_at(t_ed), state_at(t_gt)
     at_b = state_at(t_b)
     pitch_gt = at_gt["flight_path_angle"]
+    liftoff = PhaseEstimate(0.0, t_lo, lift, dict(at_lo, radius=pl.radius + h_lo),
+                            duration_bounds=(1.0, 60.0))
+    if case.plan != "guidance":
+        # Free throttle may stretch the burn (flow down to throttle_min), hence the wide bound.
+        return {"liftoff": liftoff,
+                "ascent": PhaseEstimate(t_lo, t_b - t_lo, at_lo, at_b,
+                                        duration_bounds=(10.0, 3.0 * t_b),
+                                        parameters={"pitch_final": d["pitch_final"]})}
     return {
-        "liftoff": PhaseEstimate(0.0, t_lo, lift, dict(at_lo, radius=pl.radius + h_lo),
-                                 duration_bounds=(1.0, 60.0)),
+        "liftoff": liftoff,
         "pitch_over": PhaseEstimate(t_lo, d["pitch_over_duration"], at_lo, at_po,
                                     duration_bounds=(1.0, 40.0),
                                     parameters={"delta_theta_lpo": d["delta_theta_lpo"]}),
@@ -170,66 +215,95 @@ def build_trajectory(case: AscentCase, estimates: dict, transcription="radau",
                      num_segments: dict | int | None = None, order: int = 3,
                      atmosphere: str = "standard", drag_table=None,
                      cluster: dict | None = None) -> dm.Trajectory:
-    """The linked five-phase trajectory with the seed's boundary conditions and design variables.
+    """The linked trajectory of ``case.plan`` with its boundary conditions and design variables.
 
-    Linkages: time and radius/speed/mass from the lift-off into the pitch-over (whose initial
-    flight-path angle is fixed at 90 deg and longitude at 0), time and all states between the
-    2D phases, and delta_theta_btl = pitch_initial(btl) - pitch(gravity-turn end) as a
-    bounded linkage constraint (fixed with ``design['delta_theta_btl_fixed']``). h_lo is the
-    lift-off phase's static parameter ``liftoff_altitude`` (design variable, 150-300 m) tied
-    to the lift-off end altitude by a linkage constraint.
+    Common to every plan: the vertical lift-off phase from rest (t = 0, r = R, v = 0, free
+    initial mass = the objective), whose end is the event h = h_lo. h_lo is the lift-off
+    phase's static parameter ``liftoff_altitude`` (design variable, 150-300 m, seed table 5)
+    tied to the lift-off end altitude by a linkage constraint. The first 2D phase starts with
+    flight-path angle 90 deg and longitude 0 and is linked in time, radius, speed and mass.
+    The last phase ends on the target radius, speed and flight-path angle with mass = dry mass.
+
+    Guidance plan: time and all states linked between the 2D phases, delta_theta_lpo one
+    trajectory parameter, delta_theta_btl = pitch_initial(btl) - pitch(gravity-turn end) a
+    bounded linkage constraint (fixed with ``design['delta_theta_btl_fixed']``), gravity turn
+    ending at 50 km. Free plans: one 2D phase ``ascent`` (``free_control_phase``), its initial
+    pitch fixed at 90 deg (continuous out of the vertical rise, as the pitch-over law).
     """
-    pl, veh = case.planet, case.vehicle
-    cluster = CLUSTER if cluster is None else cluster
+    plan = case.plan
+    if cluster is None:
+        cluster = CLUSTER if plan == "guidance" else FREE_CLUSTER
     if num_segments is None:
-        num_segments = COARSE_SEGMENTS
-    segs = num_segments if isinstance(num_segments, dict) else dict.fromkeys(PHASES,
+        num_segments = {"guidance": COARSE_SEGMENTS, "free_pitch": FREE_COARSE_SEGMENTS,
+                        "free_pitch_throttle": THROTTLE_COARSE_SEGMENTS}[plan]
+    names = PLANS[plan]
+    segs = num_segments if isinstance(num_segments, dict) else dict.fromkeys(names,
                                                                              num_segments)
-    common = {"transcription": transcription, "order": order, "planet": pl,
+    common = {"transcription": transcription, "order": order, "planet": case.planet,
               "atmosphere": atmosphere, "drag_table": drag_table}
-    builders = {"liftoff": vertical_liftoff_phase, "pitch_over": linear_pitch_over_phase,
-                "decay": exponential_decay_phase, "gravity_turn": gravity_turn_phase,
-                "bilinear_tangent": bilinear_tangent_phase}
     traj = dm.Trajectory()
     phases = {}
-    for name in PHASES:
+    for name in names:
         ends = None
         if name in cluster:
             ends = clustered_segment_ends(segs[name], cluster[name])
-        phases[name] = traj.add_phase(name, builders[name](estimates[name], veh,
-                                                           num_segments=segs[name],
-                                                           segment_ends=ends, **common))
-
+        if name == "ascent":
+            phase = free_control_phase(estimates[name], case.vehicle, num_segments=segs[name],
+                                       segment_ends=ends,
+                                       throttle=plan == "free_pitch_throttle",
+                                       throttle_min=case.throttle_min, **common)
+        else:
+            phase = _GUIDANCE_BUILDERS[name](estimates[name], case.vehicle,
+                                             num_segments=segs[name], segment_ends=ends,
+                                             **common)
+        phases[name] = traj.add_phase(name, phase)
     for name, units in VEHICLE_PARAMETERS.items():
-        traj.add_parameter(name, val=veh[name], units=units, opt=False, static_target=True)
-    traj.add_parameter("delta_theta_lpo", val=case.design["delta_theta_lpo"], units="rad",
-                       opt=True, lower=np.deg2rad(0.1), upper=np.deg2rad(8.0),
-                       ref=np.deg2rad(2.0), static_target=True,
-                       targets={"pitch_over": ["delta_theta_lpo"],
-                                "decay": ["delta_theta_lpo"]})
+        traj.add_parameter(name, val=case.vehicle[name], units=units, opt=False,
+                           static_target=True)
+    _liftoff_conditions(traj, phases, case, estimates)
+    first_2d = names[1]
+    phases[first_2d].set_state_options("flight_path_angle", fix_initial=True)
+    phases[first_2d].set_state_options("longitude", fix_initial=True)
+    traj.link_phases(["liftoff", first_2d], vars=["time", "radius", "speed", "mass"])
+    if plan == "guidance":
+        _guidance_links(traj, phases, case)
+    else:
+        phases["ascent"].set_control_options("pitch", fix_initial=True)
+    _insertion_conditions(phases[names[-1]], case)
+    return traj
 
+
+_GUIDANCE_BUILDERS = {"liftoff": vertical_liftoff_phase, "pitch_over": linear_pitch_over_phase,
+                      "decay": exponential_decay_phase, "gravity_turn": gravity_turn_phase,
+                      "bilinear_tangent": bilinear_tangent_phase}
+
+
+def _liftoff_conditions(traj, phases, case, estimates):
     lift = phases["liftoff"]
     lift.set_time_options(fix_initial=True)
     lift.set_state_options("radius", fix_initial=True)
     lift.set_state_options("speed", fix_initial=True)
     m0 = estimates["liftoff"].initial["mass"]
-    lift.set_state_options("mass", fix_initial=False, lower=veh["dry_mass"], ref=m0)
+    lift.set_state_options("mass", fix_initial=False, lower=case.vehicle["dry_mass"], ref=m0)
     lift.add_parameter("liftoff_altitude", val=case.design["liftoff_altitude"], units="m",
                        opt=True, lower=150.0, upper=300.0, ref=100.0, static_target=True,
                        targets=[], include_timeseries=False)
     traj.add_linkage_constraint("liftoff", "liftoff", "altitude", "liftoff_altitude",
                                 loc_a="final", loc_b="final", mult_a=1.0, mult_b=-1.0,
                                 units="m", equals=0.0, ref=100.0)
+    # min m0 - m_dry: m_dry is fixed, so minimizing the lift-off mass is the same optimum.
+    lift.add_objective("mass", loc="initial", ref=1.0e5)
 
-    po = phases["pitch_over"]
-    po.set_state_options("flight_path_angle", fix_initial=True)
-    po.set_state_options("longitude", fix_initial=True)
-    traj.link_phases(["liftoff", "pitch_over"], vars=["time", "radius", "speed", "mass"])
+
+def _guidance_links(traj, phases, case):
+    traj.add_parameter("delta_theta_lpo", val=case.design["delta_theta_lpo"], units="rad",
+                       opt=True, lower=np.deg2rad(0.1), upper=np.deg2rad(8.0),
+                       ref=np.deg2rad(2.0), static_target=True,
+                       targets={"pitch_over": ["delta_theta_lpo"],
+                                "decay": ["delta_theta_lpo"]})
     traj.link_phases(["pitch_over", "decay", "gravity_turn", "bilinear_tangent"], vars=["*"])
-
-    gt = phases["gravity_turn"]
-    gt.add_boundary_constraint("altitude", loc="final", equals=case.gravity_turn_end_altitude,
-                               units="m", ref=1.0e4)
+    phases["gravity_turn"].add_boundary_constraint(
+        "altitude", loc="final", equals=case.gravity_turn_end_altitude, units="m", ref=1.0e4)
     dtb_kw = {"lower": np.deg2rad(-60.0), "upper": np.deg2rad(60.0)}
     if case.design.get("delta_theta_btl_fixed") is not None:
         dtb_kw = {"equals": case.design["delta_theta_btl_fixed"]}
@@ -237,23 +311,24 @@ def build_trajectory(case: AscentCase, estimates: dict, transcription="radau",
                                 loc_a="final", loc_b="initial", mult_a=-1.0, mult_b=1.0,
                                 units="rad", ref=0.1, **dtb_kw)
 
-    btl = phases["bilinear_tangent"]
-    btl.add_boundary_constraint("radius", loc="final", units="m", ref=1.0e3,
-                                equals=pl.radius + case.target_altitude)
-    btl.add_boundary_constraint("speed", loc="final", units="m/s", ref=10.0,
-                                equals=case.target_speed)
-    btl.add_boundary_constraint("flight_path_angle", loc="final", units="rad", ref=1.0e-2,
-                                equals=case.target_flight_path_angle)
-    btl.add_boundary_constraint("mass", loc="final", units="kg", ref=1.0e3,
-                                equals=veh["dry_mass"])
-    # min m0 - m_dry: m_dry is fixed, so minimizing the lift-off mass is the same optimum.
-    lift.add_objective("mass", loc="initial", ref=1.0e5)
-    return traj
+
+def _insertion_conditions(phase, case):
+    phase.add_boundary_constraint("radius", loc="final", units="m", ref=1.0e3,
+                                  equals=case.planet.radius + case.target_altitude)
+    phase.add_boundary_constraint("speed", loc="final", units="m/s", ref=10.0,
+                                  equals=case.target_speed)
+    phase.add_boundary_constraint("flight_path_angle", loc="final", units="rad", ref=1.0e-2,
+                                  equals=case.target_flight_path_angle)
+    phase.add_boundary_constraint("mass", loc="final", units="kg", ref=1.0e3,
+                                  equals=case.vehicle["dry_mass"])
 
 
 def set_guess(prob: om.Problem, traj: dm.Trajectory, estimates: dict, case: AscentCase):
-    """Linear interpolation between the estimated phase-end values (seed section 7.2)."""
-    for name in PHASES:
+    """Rough guess: linear interpolation between the estimated phase-end values (seed 7.2).
+
+    Free-control plans: pitch linear from 90 deg to the design's final pitch, throttle 1.
+    """
+    for name in PLANS[case.plan]:
         phase = traj.phases._get_subsystem(name)
         states = STATES_VERTICAL if name == "liftoff" else STATES_2D
         set_phase_guess(phase, estimates[name], states)
@@ -261,16 +336,42 @@ def set_guess(prob: om.Problem, traj: dm.Trajectory, estimates: dict, case: Asce
             if name == "bilinear_tangent" or pname == "latitude":
                 phase.set_parameter_val(pname, val)
     traj.phases.liftoff.set_parameter_val("liftoff_altitude", case.design["liftoff_altitude"])
-    traj.set_parameter_val("delta_theta_lpo", case.design["delta_theta_lpo"])
+    if case.plan == "guidance":
+        traj.set_parameter_val("delta_theta_lpo", case.design["delta_theta_lpo"])
+    else:
+        asc = traj.phases.ascent
+        asc.set_control_val("pitch", [0.5 * np.pi, case.design["pitch_final"]], units="rad")
+        if case.plan == "free_pitch_throttle":
+            asc.set_control_val("throttle", [1.0, 1.0])
     for name in VEHICLE_PARAMETERS:
         traj.set_parameter_val(name, case.vehicle[name])
 
 
 def build_problem(case: AscentCase | None = None, transcription="radau",
                   num_segments: dict | int | None = None, order: int = 3, driver_options=None,
-                  atmosphere: str = "standard", drag_table=None):
-    """Problem with the trajectory, an IpoptDriver with coloring, and the initial guess set."""
+                  atmosphere: str = "standard", drag_table=None, plan: str | None = None,
+                  guess="shooting"):
+    """Problem with the trajectory, an IpoptDriver with coloring, and the initial guess set.
+
+    Parameters
+    ----------
+    plan : str, optional
+        Overrides ``case.plan`` ('guidance', 'free_pitch', 'free_pitch_throttle').
+    guess : 'shooting' (default), 'rough' or a ``launchtraj.shooting.ShootingHistory``
+        'shooting' propagates ``case.design`` with ``launchtraj.shooting.propagate`` and
+        interpolates it onto every phase's nodes (``launchtraj.initial_guess``); a history
+        given here is used as is; 'rough' is the kinematic sketch of ``rough_estimate``.
+        If the propagation of ``case.design`` fails, the rough guess is used and
+        ``prob.guess_info['kind']`` says so.
+
+    Returns ``(prob, traj, case)``; ``prob.guess_info`` holds the guess kind, the history (if
+    any) and the time spent building it.
+    """
+    from launchtraj import initial_guess
+
     case = case or AscentCase()
+    if plan is not None and plan != case.plan:
+        case = replace(case, plan=plan)
     estimates = rough_estimate(case)
     prob = om.Problem(reports=False)
     traj = build_trajectory(case, estimates, transcription, num_segments, order, atmosphere,
@@ -282,7 +383,25 @@ def build_problem(case: AscentCase | None = None, transcription="radau",
     prob.driver = IpoptDriver(**opts)
     prob.driver.declare_coloring()
     prob.setup()
-    set_guess(prob, traj, estimates, case)
+    t0 = _time.perf_counter()
+    info = {"kind": "rough", "history": None}
+    set_guess(prob, traj, estimates, case)  # also the vehicle parameters, for every guess
+    if not (isinstance(guess, str) and guess == "rough"):
+        if isinstance(guess, str):
+            if guess != "shooting":
+                raise ValueError(f"guess must be 'shooting', 'rough' or a ShootingHistory, "
+                                 f"got {guess!r}")
+            hist = initial_guess.shooting_history(case, atmosphere=atmosphere,
+                                                  drag_table=drag_table)
+        else:
+            hist = guess
+        if hist.ok:
+            initial_guess.set_shooting_guess(traj, case, hist)
+            info = {"kind": "shooting", "history": hist}
+        else:
+            info = {"kind": f"rough (shooting failed: {hist.failure})", "history": hist}
+    info["time"] = _time.perf_counter() - t0
+    prob.guess_info = info
     return prob, traj, case
 
 
@@ -296,66 +415,129 @@ def final_state(prob_or_sim, phase="bilinear_tangent", prefix="traj"):
 
 
 def simulate_mismatch(prob, traj, case: AscentCase) -> dict:
-    """Largest relative mismatch of every phase's final states, collocation vs solve_ivp.
+    """Largest relative mismatch of the states at every phase end, collocation vs solve_ivp.
 
-    Relative to the change of the state over the whole ascent (radius: altitude above the
-    pad; speed: target speed; flight-path angle: 90 deg; mass: propellant mass; longitude:
-    its final value), so a state that ends near zero is not divided by zero.
+    ``traj.simulate()`` integrates each phase from its collocated initial state with the
+    collocated controls (cubic interpolation) and parameters. Mismatches are relative to the
+    change of the state over the whole ascent (radius: target altitude; speed: target speed;
+    flight-path angle: 90 deg; mass: propellant mass; longitude: its final value), so a state
+    that ends near zero is not divided by zero.
+
+    Returns ``final`` (per state, last phase end = orbit insertion) and ``final_worst``,
+    ``phase_ends`` (per phase, per state) and ``phase_ends_worst`` (over every phase end),
+    ``worst`` (= phase_ends_worst, which includes the final point), ``per_phase`` (alias of
+    ``phase_ends``) and ``sim`` (the simulation problem).
     """
+    names = PLANS[case.plan]
     sim = traj.simulate(times_per_seg=None, rtol=1e-10, atol=1e-10)
     m0 = float(prob.get_val("traj.liftoff.timeseries.mass")[0, 0])
-    lon_f = float(prob.get_val("traj.bilinear_tangent.timeseries.longitude")[-1, 0])
+    lon_f = float(prob.get_val(f"traj.{names[-1]}.timeseries.longitude")[-1, 0])
     scale = {"radius": case.target_altitude, "speed": case.target_speed,
              "flight_path_angle": 0.5 * np.pi, "mass": m0 - case.vehicle["dry_mass"],
              "longitude": max(lon_f, 1e-6)}
     per_phase = {}
-    for phase in PHASES:
+    for phase in names:
         a = final_state(prob, phase)
         b = final_state(sim, phase)
         per_phase[phase] = {k: abs(a[k] - b[k]) / scale[k] for k in a if k != "time"}
     worst = max(max(v.values()) for v in per_phase.values())
-    return {"worst": worst, "per_phase": per_phase, "sim": sim}
+    final = per_phase[names[-1]]
+    return {"worst": worst, "final": final, "final_worst": max(final.values()),
+            "phase_ends": per_phase, "phase_ends_worst": worst, "per_phase": per_phase,
+            "sim": sim}
 
 
 def _scalar(prob, path):
     return float(np.ravel(prob.get_val(path))[0])
 
 
-def solve(case: AscentCase | None = None, transcription="radau",
-          num_segments: dict | int | None = None, order: int = 3, simulate: bool = True,
-          driver_options=None) -> dict:
-    """Build, solve with IPOPT and (optionally) simulate; return the honest figures."""
-    prob, traj, case = build_problem(case, transcription, num_segments, order, driver_options)
-    t0 = _time.perf_counter()
-    result = dm.run_problem(prob, run_driver=True, simulate=False)
-    wall = _time.perf_counter() - t0
-    drv = prob.driver
-    m0 = float(prob.get_val("traj.liftoff.timeseries.mass")[0, 0])
-    fin = final_state(prob)
-    out = {
-        "success": bool(result.success) if hasattr(result, "success") else not result,
-        "ipopt_status": drv.ipopt_status, "ipopt_message": drv.ipopt_message,
-        "ipopt_iterations": drv.ipopt_iterations, "wall_time": wall,
-        "propellant_mass": m0 - case.vehicle["dry_mass"], "liftoff_mass": m0,
-        "final": fin, "final_altitude": fin["radius"] - case.planet.radius,
-        "design": {
-            "liftoff_altitude": _scalar(prob, "traj.liftoff.parameter_vals:liftoff_altitude"),
+DESIGN_KEYS = ("liftoff_altitude", "delta_theta_lpo", "pitch_over_duration", "decay_duration",
+               "gravity_turn_duration", "bilinear_tangent_duration", "xi", "pitch_initial",
+               "pitch_final", "delta_theta_btl", "ascent_duration")
+"""Keys of ``solve()['design']`` for every plan (NaN where a plan has no such variable)."""
+
+CONVERGED_TOLERANCES = {"radius": 1.0, "speed": 1.0e-2, "flight_path_angle": 1.0e-5,
+                        "mass": 1.0}
+"""Final-state errors [m, m/s, rad, kg] within which a successful run counts as converged."""
+
+
+def _design(prob, case):
+    d = dict.fromkeys(DESIGN_KEYS, float("nan"))
+    d["liftoff_altitude"] = _scalar(prob, "traj.liftoff.parameter_vals:liftoff_altitude")
+    if case.plan == "guidance":
+        btl = "traj.bilinear_tangent.parameter_vals:"
+        d.update({
             "delta_theta_lpo": _scalar(prob, "traj.parameter_vals:delta_theta_lpo"),
             "pitch_over_duration": _scalar(prob, "traj.pitch_over.t_duration"),
             "decay_duration": _scalar(prob, "traj.decay.t_duration"),
             "gravity_turn_duration": _scalar(prob, "traj.gravity_turn.t_duration"),
             "bilinear_tangent_duration": _scalar(prob, "traj.bilinear_tangent.t_duration"),
-            "xi": _scalar(prob, "traj.bilinear_tangent.parameter_vals:xi"),
-            "pitch_initial": _scalar(prob, "traj.bilinear_tangent.parameter_vals:pitch_initial"),
-            "pitch_final": _scalar(prob, "traj.bilinear_tangent.parameter_vals:pitch_final"),
-            "delta_theta_btl": (
-                _scalar(prob, "traj.bilinear_tangent.parameter_vals:pitch_initial")
-                - float(prob.get_val("traj.gravity_turn.timeseries.pitch")[-1, 0])),
-        },
+            "xi": _scalar(prob, btl + "xi"),
+            "pitch_initial": _scalar(prob, btl + "pitch_initial"),
+            "pitch_final": _scalar(prob, btl + "pitch_final"),
+            "delta_theta_btl": (_scalar(prob, btl + "pitch_initial")
+                                - float(prob.get_val("traj.gravity_turn.timeseries.pitch")
+                                        [-1, 0])),
+        })
+    else:
+        pitch = prob.get_val("traj.ascent.timeseries.pitch")[:, 0]
+        d.update({"ascent_duration": _scalar(prob, "traj.ascent.t_duration"),
+                  "pitch_initial": float(pitch[0]), "pitch_final": float(pitch[-1])})
+    return d
+
+
+def solve(case: AscentCase | None = None, transcription="radau",
+          num_segments: dict | int | None = None, order: int = 3, simulate: bool = True,
+          driver_options=None, plan: str | None = None, guess="shooting",
+          atmosphere: str = "standard", drag_table=None) -> dict:
+    """Build, solve with IPOPT and (optionally) simulate; return the honest figures.
+
+    The same keys for every plan: ``plan``, ``guess`` (kind), ``guess_time``, ``success``
+    (IPOPT status 0/1), ``converged`` (success and the final state within
+    ``CONVERGED_TOLERANCES`` of the target), ``ipopt_status``, ``ipopt_message``,
+    ``ipopt_iterations``, ``wall_time`` (run_problem), ``propellant_mass``, ``liftoff_mass``,
+    ``burn_time``, ``final``, ``final_altitude``, ``final_errors``, ``design`` (``DESIGN_KEYS``),
+    ``throttle_range`` (min, max over the nodes), ``max_dynamic_pressure``, ``num_nodes``,
+    ``simulate`` (``simulate_mismatch``, None when ``simulate=False`` or IPOPT failed),
+    ``prob``, ``traj``, ``case``. A failing IPOPT run does not raise.
+    """
+    prob, traj, case = build_problem(case, transcription, num_segments, order, driver_options,
+                                     atmosphere, drag_table, plan=plan, guess=guess)
+    names = PLANS[case.plan]
+    t0 = _time.perf_counter()
+    result = dm.run_problem(prob, run_driver=True, simulate=False)
+    wall = _time.perf_counter() - t0
+    drv = prob.driver
+    m0 = float(prob.get_val("traj.liftoff.timeseries.mass")[0, 0])
+    fin = final_state(prob, names[-1])
+    success = bool(result.success) if hasattr(result, "success") else not result
+    errors = {"radius": fin["radius"] - case.planet.radius - case.target_altitude,
+              "speed": fin["speed"] - case.target_speed,
+              "flight_path_angle": fin["flight_path_angle"] - case.target_flight_path_angle,
+              "mass": fin["mass"] - case.vehicle["dry_mass"]}
+    within = all(abs(errors[k]) <= tol for k, tol in CONVERGED_TOLERANCES.items())
+    if case.plan == "free_pitch_throttle":
+        thr = prob.get_val("traj.ascent.timeseries.throttle")[:, 0]
+        throttle_range = (float(thr.min()), float(thr.max()))
+    else:
+        throttle_range = (1.0, 1.0)
+    q = np.concatenate([prob.get_val(f"traj.{p}.timeseries.dynamic_pressure")[:, 0]
+                        for p in names])
+    out = {
+        "plan": case.plan, "guess": prob.guess_info["kind"],
+        "guess_time": prob.guess_info["time"],
+        "success": success, "converged": success and within,
+        "ipopt_status": drv.ipopt_status, "ipopt_message": drv.ipopt_message,
+        "ipopt_iterations": drv.ipopt_iterations, "wall_time": wall,
+        "propellant_mass": m0 - case.vehicle["dry_mass"], "liftoff_mass": m0,
+        "burn_time": fin["time"], "final": fin,
+        "final_altitude": fin["radius"] - case.planet.radius, "final_errors": errors,
+        "design": _design(prob, case), "throttle_range": throttle_range,
+        "max_dynamic_pressure": float(q.max()),
         "num_nodes": sum(int(prob.get_val(f"traj.{p}.timeseries.time").shape[0])
-                         for p in PHASES),
-        "prob": prob, "traj": traj, "case": case,
+                         for p in names),
+        "simulate": None, "prob": prob, "traj": traj, "case": case,
     }
-    if simulate:
+    if simulate and success:
         out["simulate"] = simulate_mismatch(prob, traj, case)
     return out

@@ -1,4 +1,5 @@
-"""Dymos phase builders, one per guidance law of the seed (section 6.1)."""
+"""Dymos phase builders: one per guidance law of the seed (section 6.1), and a free-control
+2D phase (pitch, optionally throttle, as dynamic controls; seed section 9)."""
 
 from launchtraj.phases.builders import (
                                         bilinear_tangent_phase,
@@ -16,14 +17,17 @@ from launchtraj.phases.common import (
                                         set_phase_guess,
                                         state_scaling,
 )
+from launchtraj.phases.free_control import PITCH_BOUNDS, free_control_phase
 
 __all__ = [
+                                        "PITCH_BOUNDS",
                                         "STATES_2D",
                                         "STATES_VERTICAL",
                                         "STATE_UNITS",
                                         "PhaseEstimate",
                                         "bilinear_tangent_phase",
                                         "exponential_decay_phase",
+                                        "free_control_phase",
                                         "gravity_turn_phase",
                                         "linear_pitch_over_phase",
                                         "make_transcription",
