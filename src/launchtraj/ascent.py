@@ -140,7 +140,9 @@ def rough_estimate(case: AscentCase) -> dict[str, PhaseEstimate]:
     m0 = v["dry_mass"] + d["propellant_mass"]
     t_b = d["propellant_mass"] / mdot
     thrust0 = G0 * v["isp"] * mdot - v["engine_count"] * v["nozzle_exit_area"] * 101325.0
-    acc0 = thrust0 / m0 - pl.surface_gravity
+    # A vehicle that cannot lift off (thrust-to-weight <= 1) still gets a finite sketch, so
+    # the problem can be built and IPOPT reports it infeasible instead of setup failing.
+    acc0 = max(thrust0 / m0 - pl.surface_gravity, 0.1 * pl.surface_gravity)
     h_lo = d["liftoff_altitude"]
     t_lo = np.sqrt(2.0 * h_lo / acc0)
     v_lo = acc0 * t_lo
@@ -369,6 +371,9 @@ def build_problem(case: AscentCase | None = None, transcription="radau",
     """
     from launchtraj import initial_guess
 
+    if isinstance(guess, str) and guess not in ("shooting", "rough"):
+        raise ValueError(f"guess must be 'shooting', 'rough' or a ShootingHistory, got "
+                         f"{guess!r}")
     case = case or AscentCase()
     if plan is not None and plan != case.plan:
         case = replace(case, plan=plan)
@@ -388,9 +393,6 @@ def build_problem(case: AscentCase | None = None, transcription="radau",
     set_guess(prob, traj, estimates, case)  # also the vehicle parameters, for every guess
     if not (isinstance(guess, str) and guess == "rough"):
         if isinstance(guess, str):
-            if guess != "shooting":
-                raise ValueError(f"guess must be 'shooting', 'rough' or a ShootingHistory, "
-                                 f"got {guess!r}")
             hist = initial_guess.shooting_history(case, atmosphere=atmosphere,
                                                   drag_table=drag_table)
         else:
