@@ -88,7 +88,7 @@ def test_shooting_guess_has_far_smaller_defects_than_the_sketch(plan):
     rough = _build(plan=plan, guess="rough")
     d_shoot = _worst_defect(shoot[0], shoot[1], ascent.PLANS[plan])
     d_rough = _worst_defect(rough[0], rough[1], ascent.PLANS[plan])
-    # Measured: guidance 2e-3 vs 0.9, free pitch 3e-3 vs 1.4 (scaled by each state's span).
+    # Measured: guidance 1.0e-3 vs 0.17, free pitch 2.5e-3 vs 0.17 (scaled by defect_ref).
     assert d_shoot < 0.02 * d_rough, (d_shoot, d_rough)
 
 
