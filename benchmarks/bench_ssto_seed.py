@@ -1,0 +1,216 @@
+"""Benchmark: the seed's SSTO case, guidance-law collocation (IPOPT) vs single shooting (COBYLA).
+
+Collocation: ``launchtraj.ascent.build_problem`` / ``solve`` exactly as a user calls them, from
+their automatic initial guess (no hand tuning), for Radau and Gauss-Lobatto, on the default grid
+(``num_segments=None``) and the seed's grid (``SEED_SEGMENTS``). Reported per configuration:
+
+- build [s]: wall time of ``build_problem`` (problem, driver, setup, initial guess, which is
+  a shooting propagation of the seed design when that is the default);
+- solve [s]: ``solve()['wall_time']`` (``dm.run_problem``: IPOPT including the dynamic total
+  coloring); total [s]: wall time of the whole ``solve()`` call (build + solve + simulate);
+- IPOPT iterations, status, propellant mass, nodes (rows of the phases' timeseries), the kind
+  of initial guess ``solve()`` used, and the simulate mismatch: largest relative difference of
+  the final states (``simulate['final_worst']``) and of every phase's end states
+  (``simulate['worst']``) between collocation and ``solve_ivp`` of the optimal controls.
+
+Shooting reference: one ``propagate`` of the seed's table 7 design, and one COBYLA run from
+table 5 with the tight final conditions of ``examples/ssto_seed/shooting.py`` (2 km, 1 m/s,
+0.1 deg; maxiter 3000, rhobeg 0.1, tol 1e-6).
+
+Timings are medians of 3 repeats when one run takes < 20 s, else of 1 run (column ``n``).
+Run from any directory (OpenMDAO's '*_out' folders go to a temporary OPENMDAO_WORKDIR)::
+
+    python benchmarks/bench_ssto_seed.py            # full, ~3-6 min on 2 shared cores
+    python benchmarks/bench_ssto_seed.py --quick    # smoke run: 1 repeat, Radau default grid,
+                                                    # one propagation, no COBYLA
+    python benchmarks/bench_ssto_seed.py --json out.json
+"""
+
+from __future__ import annotations
+
+import argparse
+import contextlib
+import inspect
+import io
+import json
+import os
+import statistics
+import sys
+import tempfile
+import time
+import warnings
+
+# OpenMDAO creates a '<problem>_out' folder per Problem (also simulate's) in its work directory.
+os.environ.setdefault("OPENMDAO_WORKDIR", tempfile.mkdtemp(prefix="launchtraj_bench_"))
+
+REPEAT_LIMIT = 20.0
+"""A configuration whose first run takes at least this long [s] is not repeated."""
+
+
+def _quiet():
+    """Silence OpenMDAO's/Dymos' prints (coloring report, simulate banners) and warnings."""
+    stack = contextlib.ExitStack()
+    stack.enter_context(contextlib.redirect_stdout(io.StringIO()))
+    stack.enter_context(warnings.catch_warnings())
+    warnings.simplefilter("ignore")
+    return stack
+
+
+def repeat(fn, repeats: int, limit: float = REPEAT_LIMIT):
+    """Run ``fn`` up to ``repeats`` times (once if the first run takes >= limit s).
+
+    Returns (list of elapsed times, list of results).
+    """
+    times, results = [], []
+    for i in range(repeats):
+        t0 = time.perf_counter()
+        results.append(fn())
+        times.append(time.perf_counter() - t0)
+        if i == 0 and times[0] >= limit:
+            break
+    return times, results
+
+
+def median(values):
+    return statistics.median(values) if values else float("nan")
+
+
+def _plan_kwargs(fn) -> dict:
+    """``plan='guidance'`` where the function knows plans (older versions had only that)."""
+    return {"plan": "guidance"} if "plan" in inspect.signature(fn).parameters else {}
+
+
+def bench_collocation(transcription: str, grid: str, repeats: int) -> dict:
+    from launchtraj import ascent
+
+    segs = None if grid == "default" else ascent.SEED_SEGMENTS
+
+    def build():
+        with _quiet():
+            return ascent.build_problem(transcription=transcription, num_segments=segs,
+                                        **_plan_kwargs(ascent.build_problem))
+
+    build_times, _ = repeat(build, repeats)
+
+    def run():
+        with _quiet():
+            return ascent.solve(transcription=transcription, num_segments=segs, simulate=True,
+                                **_plan_kwargs(ascent.solve))
+
+    totals, results = repeat(run, repeats)
+    walls = [r["wall_time"] for r in results]
+    r0 = results[0]
+    drv = r0["prob"].driver
+    return {
+        "transcription": transcription, "grid": grid, "n": len(results),
+        "n_build": len(build_times),
+        "build": median(build_times), "solve": median(walls), "total": median(totals),
+        "solve_all": walls, "build_all": build_times, "total_all": totals,
+        "iterations": [r["ipopt_iterations"] for r in results],
+        "status": [r["ipopt_status"] for r in results],
+        "success": [r["success"] for r in results],
+        "propellant_mass": [r["propellant_mass"] for r in results],
+        "mismatch": [r["simulate"]["worst"] if r.get("simulate") else float("nan")
+                     for r in results],
+        "mismatch_final": [r["simulate"].get("final_worst", r["simulate"]["worst"])
+                           if r.get("simulate") else float("nan") for r in results],
+        "guess": str(r0.get("guess", "rough")), "guess_time": r0.get("guess_time"),
+        "converged": [r.get("converged", r["success"]) for r in results],
+        "nodes": r0["num_nodes"],
+        "design_vars": int(len(drv.jac_cols) and (max(drv.jac_cols) + 1)),
+        "jac_nnz": int(drv.jac_nnz),
+    }
+
+
+def bench_shooting(repeats: int, cobyla: bool) -> dict:
+    from launchtraj.shooting import SEED_TABLE5_GUESS, SEED_TABLE7_OPTIMUM, optimize, propagate
+    from launchtraj.shooting.optimize import FinalConditions
+    from launchtraj.shooting.propagate import DEG
+
+    prop_times, hists = repeat(lambda: propagate(SEED_TABLE7_OPTIMUM), max(repeats, 3))
+    out = {"propagate": median(prop_times), "propagate_all": prop_times,
+           "propagate_n": len(prop_times),
+           "table7_final_mass": hists[0].final_state["mass"]}
+    if cobyla:
+        tight = FinalConditions.circular_orbit(200e3, tol_speed=1.0,
+                                               tol_flight_path_angle=0.1 * DEG)
+
+        def run():
+            return optimize(SEED_TABLE5_GUESS, target=tight, maxiter=3000, rhobeg=0.1,
+                            tol=1e-6)
+
+        times, res = repeat(run, repeats)
+        out.update({"cobyla": median(times), "cobyla_all": times, "cobyla_n": len(times),
+                    "cobyla_wall_reported": [r.wall_time for r in res],
+                    "cobyla_nfev": [r.nfev for r in res],
+                    "cobyla_converged": [r.converged for r in res],
+                    "cobyla_propellant_mass": [r.design.m_p for r in res]})
+    return out
+
+
+def _fmt_list(vals, fmt):
+    uniq = sorted(set(vals))
+    return fmt.format(uniq[0]) if len(uniq) == 1 else "/".join(fmt.format(v) for v in vals)
+
+
+def print_table(rows: list[dict], shoot: dict) -> None:
+    print("\nCollocation (guidance-law phases, IPOPT from the automatic guess)")
+    hdr = (f"{'transcription':14s} {'grid':8s} {'nodes':>5s} {'n':>2s} {'build s':>8s} "
+           f"{'solve s':>8s} {'total s':>8s} {'iters':>9s} {'m_p t':>9s} {'mism.end':>9s} "
+           f"{'mism.all':>9s} status guess")
+    print(hdr)
+    print("-" * len(hdr))
+    for r in rows:
+        mp = median(r["propellant_mass"]) / 1e3
+        print(f"{r['transcription']:14s} {r['grid']:8s} {r['nodes']:5d} {r['n']:2d} "
+              f"{r['build']:8.2f} {r['solve']:8.2f} {r['total']:8.2f} "
+              f"{_fmt_list(r['iterations'], '{:d}'):>9s} {mp:9.3f} "
+              f"{max(r['mismatch_final']):9.2e} {max(r['mismatch']):9.2e} "
+              f"{_fmt_list(r['status'], '{:d}'):>6s} {r['guess']}")
+    print("(build, solve, total: medians of n runs; mism.end: simulate mismatch of the final "
+          "states,\n mism.all: of every phase end; worst of the n runs; build includes the "
+          "initial guess)")
+    print("\nSingle shooting reference (seed section 7.1)")
+    print(f"  one propagation of table 7: {shoot['propagate'] * 1e3:8.1f} ms "
+          f"(median of {shoot['propagate_n']}), final mass {shoot['table7_final_mass']:.1f} kg")
+    if "cobyla" in shoot:
+        print(f"  COBYLA, tight target:       {shoot['cobyla']:8.2f} s (median of "
+              f"{shoot['cobyla_n']}), nfev {shoot['cobyla_nfev']}, converged "
+              f"{shoot['cobyla_converged']}, m_p "
+              f"{[round(m / 1e3, 3) for m in shoot['cobyla_propellant_mass']]} t")
+        ref = [r for r in rows if r["grid"] == "default" and r["transcription"] == "radau"]
+        if ref:
+            print(f"  ratio COBYLA / Radau default-grid solve: "
+                  f"{shoot['cobyla'] / ref[0]['solve']:.1f}")
+
+
+def main(argv=None) -> dict:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--quick", action="store_true", help="fast smoke run")
+    ap.add_argument("--repeats", type=int, default=3)
+    ap.add_argument("--json", help="write the raw figures to this file")
+    args = ap.parse_args(argv)
+
+    repeats = 1 if args.quick else args.repeats
+    configs = [("radau", "default")]
+    if not args.quick:
+        configs += [("gauss-lobatto", "default"), ("radau", "seed"), ("gauss-lobatto", "seed")]
+    t_import = time.perf_counter()
+    import launchtraj.ascent  # noqa: F401  (import time excluded from every figure)
+    print(f"import launchtraj.ascent: {time.perf_counter() - t_import:.2f} s")
+    rows = []
+    for tx, grid in configs:
+        print(f"running {tx} / {grid} ...", flush=True)
+        rows.append(bench_collocation(tx, grid, repeats))
+    print("running shooting ...", flush=True)
+    shoot = bench_shooting(repeats, cobyla=not args.quick)
+    print_table(rows, shoot)
+    out = {"collocation": rows, "shooting": shoot}
+    if args.json:
+        with open(args.json, "w") as f:
+            json.dump(out, f, indent=1, default=float)
+    return out
+
+
+if __name__ == "__main__":
+    main(sys.argv[1:])
