@@ -57,3 +57,17 @@ def test_example_ascent_ode_point():
                 + (EARTH.rotation_rate**2 * g("radius") - g("gravity"))
                 * np.sin(g("flight_path_angle")))
     np.testing.assert_allclose(g("speed_rate"), expected, rtol=1e-12)
+
+
+def test_example_ssto_seed_quick():
+    """examples/ssto_seed/ssto_seed.py --quick: coarse grids, shorter COBYLA budget."""
+    rows = runpy.run_path(str(EXAMPLES_DIR / "ssto_seed" / "ssto_seed.py"))["main"](quick=True)
+    by_key = {r["label"][1]: r for r in rows}
+    for key in "bcd":
+        r = by_key[key]
+        assert r["converged"], r["label"]
+        assert r["simulate"] < 1e-3
+        assert abs(r["final_altitude"] - 200e3) < 1.0
+    # free pitch contains the guidance laws' pitch histories; free throttle contains free pitch
+    assert by_key["c"]["propellant_mass"] <= by_key["b"]["propellant_mass"] * 1.001
+    assert by_key["d"]["propellant_mass"] < by_key["c"]["propellant_mass"]

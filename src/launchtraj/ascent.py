@@ -42,6 +42,7 @@ from launchtraj.phases.common import (
     clustered_segment_ends,
 )
 from launchtraj.phases.free_control import free_control_phase
+from launchtraj.physics import orbit
 from launchtraj.solvers import IpoptDriver
 
 PHASES = ("liftoff", "pitch_over", "decay", "gravity_turn", "bilinear_tangent")
@@ -488,6 +489,15 @@ def _design(prob, case):
     return d
 
 
+def final_orbit(final: dict, planet: Planet = EARTH) -> dict:
+    """Osculating orbit of a final 2D state (``physics.orbit.planar``): perigee and apogee
+    altitude [m], eccentricity, semi-major axis [m]."""
+    state = {k: np.array([final[k]]) for k in ("radius", "speed", "flight_path_angle")}
+    elements, _ = orbit.planar(state, False, planet.mu, planet.radius, planet.rotation_rate)
+    return {k: float(elements[k][0]) for k in ("perigee_altitude", "apogee_altitude",
+                                               "eccentricity", "semi_major_axis")}
+
+
 def solve(case: AscentCase | None = None, transcription="radau",
           num_segments: dict | int | None = None, order: int = 3, simulate: bool = True,
           driver_options=None, plan: str | None = None, guess="shooting",
@@ -500,6 +510,7 @@ def solve(case: AscentCase | None = None, transcription="radau",
     ``ipopt_iterations``, ``wall_time`` (run_problem), ``propellant_mass``, ``liftoff_mass``,
     ``burn_time``, ``final``, ``final_altitude``, ``final_errors``, ``design`` (``DESIGN_KEYS``),
     ``throttle_range`` (min, max over the nodes), ``max_dynamic_pressure``, ``num_nodes``,
+    ``orbit`` (``final_orbit``), ``phases`` (names in flight order),
     ``simulate`` (``simulate_mismatch``, None when ``simulate=False`` or IPOPT failed),
     ``prob``, ``traj``, ``case``. A failing IPOPT run does not raise.
     """
@@ -538,6 +549,7 @@ def solve(case: AscentCase | None = None, transcription="radau",
         "max_dynamic_pressure": float(q.max()),
         "num_nodes": sum(int(prob.get_val(f"traj.{p}.timeseries.time").shape[0])
                          for p in names),
+        "orbit": final_orbit(fin, case.planet), "phases": names,
         "simulate": None, "prob": prob, "traj": traj, "case": case,
     }
     if simulate and success:

@@ -50,6 +50,8 @@ def collocation_history(prob, phases, prefix: str = "traj", planet_radius: float
             except KeyError:
                 if name == "altitude" and planet_radius is not None:
                     values = np.ravel(prob.get_val(base + "radius")) - planet_radius
+                elif name == "angle_of_attack":  # a pitch control: alpha = pitch - gamma
+                    values = parts["pitch"][-1] - parts["flight_path_angle"][-1]
                 elif name in _HELD:
                     values = np.full_like(time, _HELD[name])
                 else:
