@@ -50,11 +50,11 @@ PLANS = {"b": ("guidance-law phases, IPOPT", "guidance"),
 SHOOTING = {
     # the seed's radius band (table 3) with tight speed and angle tolerances, from table 5
     "(a) single shooting, COBYLA, 2 km / 1 m/s / 0.1 deg": (
-        SEED_TABLE5_GUESS, dict(tol_speed=1.0, tol_flight_path_angle=0.1 * DEG)),
+        SEED_TABLE5_GUESS, {"tol_speed": 1.0, "tol_flight_path_angle": 0.1 * DEG}),
     # tolerances small enough to compare with collocation's equalities, from table 7
     "(a') single shooting, COBYLA, 50 m / 0.5 m/s / 0.01 deg": (
-        SEED_TABLE7_OPTIMUM, dict(tol_radius=50.0, tol_speed=0.5,
-                                  tol_flight_path_angle=0.01 * DEG)),
+        SEED_TABLE7_OPTIMUM, {"tol_radius": 50.0, "tol_speed": 0.5,
+                                  "tol_flight_path_angle": 0.01 * DEG}),
 }
 
 
