@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from launchtraj.physics.aero_tables import DragCoefficientTable
 from launchtraj.shooting import DesignParameters, ShootingHistory, SingleStageVehicle, propagate
 
 STATES_2D = ("radius", "longitude", "speed", "flight_path_angle", "mass")
@@ -43,23 +44,50 @@ def design_from_case(case) -> DesignParameters:
 
 
 def vehicle_from_case(case, drag_table=None) -> SingleStageVehicle:
-    """The shooting vehicle of ``case.vehicle`` (full throttle, the case's dry mass)."""
+    """The shooting vehicle of ``case.vehicle`` (full throttle, the case's final mass).
+
+    ``drag_table`` (default ``case.drag_table``); a constant ``case.drag_coefficient`` becomes
+    a flat two-point table, which the PCHIP curve holds exactly constant.
+    """
     v = case.vehicle
-    return SingleStageVehicle(dry_mass=v["dry_mass"], propellant_mass=case.design[
+    table = drag_table if drag_table is not None else getattr(case, "drag_table", None)
+    cd = getattr(case, "drag_coefficient", None)
+    if cd is not None:
+        table = DragCoefficientTable([0.0, 50.0], [cd, cd], source="constant Cd")
+    dry = case.end_mass if hasattr(case, "end_mass") else v["dry_mass"]
+    return SingleStageVehicle(dry_mass=dry, propellant_mass=case.design[
         "propellant_mass"], isp=v["isp"], mass_flow_max=v["mass_flow_max"],
         nozzle_exit_area=v["nozzle_exit_area"], engine_count=v["engine_count"],
-        reference_area=v["reference_area"], drag_table=drag_table,
+        reference_area=v["reference_area"], drag_table=table,
         drag_coefficient_scale=v["drag_coefficient_scale"])
 
 
-def shooting_history(case, design: DesignParameters | None = None, atmosphere="standard",
+def shooting_unavailable(case) -> str | None:
+    """Why the shooting propagation cannot fly ``case`` (None: it can).
+
+    The propagator flies the guidance laws from the pad with the seed's named atmospheres
+    (and their sea-level reference pressure) only.
+    """
+    if getattr(case, "initial_state", None) is not None:
+        return "in-flight start: the guidance laws start on the pad"
+    if getattr(case, "atmosphere", "standard") == "exponential":
+        return "custom exponential atmosphere: the propagator knows the named models only"
+    if set(getattr(case, "atmosphere_options", {})) - {"gamma"}:
+        return "atmosphere_options: the propagator uses the default model constants"
+    return None
+
+
+def shooting_history(case, design: DesignParameters | None = None, atmosphere=None,
                      drag_table=None, rtol: float = 1e-8) -> ShootingHistory:
     """Propagate ``design`` (default ``design_from_case(case)``) with the case's vehicle.
 
-    Never raises on a propagation failure: the returned history has ``ok`` False and
-    ``failure`` set, and the caller falls back to another guess.
+    ``atmosphere`` / ``drag_table`` default to the case's. Never raises on a propagation
+    failure: the returned history has ``ok`` False and ``failure`` set, and the caller falls
+    back to another guess.
     """
     design = design if design is not None else design_from_case(case)
+    if atmosphere is None:
+        atmosphere = getattr(case, "atmosphere", "standard")
     return propagate(design, vehicle_from_case(case, drag_table), case.planet,
                      gravity_turn_altitude=case.gravity_turn_end_altitude,
                      atmosphere_model=atmosphere, rtol=rtol, dense_output=True,

@@ -15,6 +15,64 @@ from launchtraj.components.propulsion.mass_flow import MassFlowComp
 from launchtraj.components.propulsion.thrust import ThrustComp
 from launchtraj.constants import EARTH, Planet
 
+ATMOSPHERES = ("standard", "exponential_a", "exponential_b", "exponential")
+"""Atmosphere model names: seed 6.3.2 layered (smoothed), seed 6.3.1 a/b, custom exponential."""
+
+
+def declare_air_options(options):
+    """The atmosphere and drag options shared by the ODE groups."""
+    options.declare("atmosphere", default="standard", values=ATMOSPHERES,
+                    desc="seed 6.3.2 standard atmosphere, seed 6.3.1 exponential a/b, or "
+                         "'exponential' with atmosphere_options rho_ref, h_scale, p_ref")
+    options.declare("atmosphere_options", types=dict, default={},
+                    desc="'exponential': rho_ref [kg/m**3], h_scale [m], p_ref [Pa]; "
+                         "'standard': gamma; 'exponential_a/b': p_ref")
+    options.declare("drag_table", default=None, allow_none=True,
+                    desc="Cd(Mach) table object or CSV path; None: the shipped table")
+    options.declare("drag_coefficient", default=None, allow_none=True, types=(int, float),
+                    desc="constant Cd (times drag_coefficient_scale); when set, no table and "
+                         "no Mach number")
+
+
+def add_air_models(group, nn, options):
+    """Atmosphere, Mach and drag coefficient subsystems of an ODE group (all promoted).
+
+    With a Cd table the Mach number needs a speed of sound; the exponential models give no
+    temperature, so it comes from the standard atmosphere (only density and pressure change
+    model). With a constant ``drag_coefficient`` neither Mach nor a speed of sound is computed:
+    Cd = drag_coefficient_scale * drag_coefficient (the scale keeps its meaning for MDAO).
+    """
+    atmosphere = options["atmosphere"]
+    extra = dict(options["atmosphere_options"])
+    cd_const = options["drag_coefficient"]
+    if atmosphere == "standard":
+        atmos = StandardAtmosphereComp(num_nodes=nn, **extra)
+    else:
+        if cd_const is None:
+            group.add_subsystem("sound", StandardAtmosphereComp(num_nodes=nn),
+                                promotes_inputs=["altitude"],
+                                promotes_outputs=["speed_of_sound"])
+        model = None if atmosphere == "exponential" else atmosphere[-1]
+        if model is None and not {"rho_ref", "h_scale"} <= set(extra):
+            raise ValueError("atmosphere 'exponential' needs atmosphere_options rho_ref and "
+                             f"h_scale (and optionally p_ref), got {sorted(extra)}")
+        atmos = ExponentialAtmosphereComp(num_nodes=nn, model=model, **extra)
+    group.add_subsystem("atmosphere", atmos, promotes=["*"])
+    if cd_const is None:
+        group.add_subsystem("mach", MachNumberComp(num_nodes=nn), promotes=["*"])
+        group.add_subsystem("drag_coefficient",
+                            DragCoefficientComp(num_nodes=nn, table=options["drag_table"]),
+                            promotes=["*"])
+    else:
+        # Linear in the scale; ExecComp's complex-step partials are exact for it.
+        group.add_subsystem("drag_coefficient", om.ExecComp(
+            f"drag_coefficient = drag_coefficient_scale * {float(cd_const)!r}",
+            drag_coefficient={"shape": (nn,), "units": None},
+            drag_coefficient_scale={"shape": (1,), "units": None, "val": 1.0,
+                                    "tags": ["dymos.static_target"]}),
+            promotes=["*"])
+
+
 
 class Ascent2DODE(om.Group):
     """Seed eq 6.1-6.4 with the models of seed sections 6.2-6.5, vectorized over nodes.
@@ -30,11 +88,7 @@ class Ascent2DODE(om.Group):
     def initialize(self):
         self.options.declare("num_nodes", types=int, lower=1)
         self.options.declare("planet", types=Planet, default=EARTH)
-        self.options.declare("atmosphere", default="standard",
-                             values=("standard", "exponential_a", "exponential_b"),
-                             desc="seed 6.3.2 layered standard atmosphere, or exponential a/b")
-        self.options.declare("drag_table", default=None, allow_none=True,
-                             desc="Cd(Mach) table object or CSV path; None: the shipped table")
+        declare_air_options(self.options)
         self.options.declare("guidance", default=None, allow_none=True,
                              desc="guidance-law component class giving pitch, or None")
         self.options.declare("guidance_options", types=dict, default={})
@@ -42,23 +96,9 @@ class Ascent2DODE(om.Group):
     def setup(self):
         nn = self.options["num_nodes"]
         planet = self.options["planet"]
-        atmosphere = self.options["atmosphere"]
         self.add_subsystem("altitude", AltitudeComp(num_nodes=nn, planet=planet),
                            promotes=["*"])
-        if atmosphere == "standard":
-            atmos = StandardAtmosphereComp(num_nodes=nn)
-        else:
-            # The exponential models give no temperature: Mach uses the standard atmosphere's
-            # speed of sound in both cases, so only density and pressure change model.
-            self.add_subsystem("sound", StandardAtmosphereComp(num_nodes=nn),
-                               promotes_inputs=["altitude"],
-                               promotes_outputs=["speed_of_sound"])
-            atmos = ExponentialAtmosphereComp(num_nodes=nn, model=atmosphere[-1])
-        self.add_subsystem("atmosphere", atmos, promotes=["*"])
-        self.add_subsystem("mach", MachNumberComp(num_nodes=nn), promotes=["*"])
-        self.add_subsystem("drag_coefficient",
-                           DragCoefficientComp(num_nodes=nn, table=self.options["drag_table"]),
-                           promotes=["*"])
+        add_air_models(self, nn, self.options)
         self.add_subsystem("dynamic_pressure", DynamicPressureComp(num_nodes=nn),
                            promotes=["*"])
         self.add_subsystem("drag", DragForceComp(num_nodes=nn), promotes=["*"])

@@ -2,18 +2,15 @@
 
 import openmdao.api as om
 
-from launchtraj.components.aerodynamics.drag_coefficient import DragCoefficientComp
 from launchtraj.components.aerodynamics.drag_force import DragForceComp
 from launchtraj.components.aerodynamics.dynamic_pressure import DynamicPressureComp
-from launchtraj.components.atmosphere.exponential import ExponentialAtmosphereComp
-from launchtraj.components.atmosphere.mach import MachNumberComp
-from launchtraj.components.atmosphere.standard import StandardAtmosphereComp
 from launchtraj.components.eom.altitude import AltitudeComp
 from launchtraj.components.eom.vertical_rise import VerticalRiseEomComp
 from launchtraj.components.gravity.point_mass import PointMassGravityComp
 from launchtraj.components.propulsion.mass_flow import MassFlowComp
 from launchtraj.components.propulsion.thrust import ThrustComp
 from launchtraj.constants import EARTH, Planet
+from launchtraj.odes.ascent_2d import add_air_models, declare_air_options
 
 
 class VerticalRiseODE(om.Group):
@@ -31,32 +28,14 @@ class VerticalRiseODE(om.Group):
     def initialize(self):
         self.options.declare("num_nodes", types=int, lower=1)
         self.options.declare("planet", types=Planet, default=EARTH)
-        self.options.declare("atmosphere", default="standard",
-                             values=("standard", "exponential_a", "exponential_b"),
-                             desc="seed 6.3.2 layered standard atmosphere, or exponential a/b")
-        self.options.declare("drag_table", default=None, allow_none=True,
-                             desc="Cd(Mach) table object or CSV path; None: the shipped table")
+        declare_air_options(self.options)
 
     def setup(self):
         nn = self.options["num_nodes"]
         planet = self.options["planet"]
-        atmosphere = self.options["atmosphere"]
         self.add_subsystem("altitude", AltitudeComp(num_nodes=nn, planet=planet),
                            promotes=["*"])
-        if atmosphere == "standard":
-            atmos = StandardAtmosphereComp(num_nodes=nn)
-        else:
-            # As in Ascent2DODE: the exponential models give no temperature, Mach uses the
-            # standard atmosphere's speed of sound.
-            self.add_subsystem("sound", StandardAtmosphereComp(num_nodes=nn),
-                               promotes_inputs=["altitude"],
-                               promotes_outputs=["speed_of_sound"])
-            atmos = ExponentialAtmosphereComp(num_nodes=nn, model=atmosphere[-1])
-        self.add_subsystem("atmosphere", atmos, promotes=["*"])
-        self.add_subsystem("mach", MachNumberComp(num_nodes=nn), promotes=["*"])
-        self.add_subsystem("drag_coefficient",
-                           DragCoefficientComp(num_nodes=nn, table=self.options["drag_table"]),
-                           promotes=["*"])
+        add_air_models(self, nn, self.options)
         self.add_subsystem("dynamic_pressure", DynamicPressureComp(num_nodes=nn),
                            promotes=["*"])
         self.add_subsystem("drag", DragForceComp(num_nodes=nn), promotes=["*"])

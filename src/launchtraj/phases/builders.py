@@ -3,8 +3,10 @@
 Each builder returns a configured ``dymos.Phase``: ODE and guidance component, states with
 scaling from a ``PhaseEstimate`` (itself derived from the vehicle and the target), time options
 with the guidance law's ``t_phase`` / ``t_duration`` targets, vehicle quantities and guidance
-design parameters as static parameters. Boundary conditions and linkages are the trajectory's
-business (``launchtraj.ascent``), so each phase can also be solved alone.
+design parameters as static parameters. Every builder takes ``air``: extra ODE options
+(``atmosphere_options``, ``drag_coefficient``; ``odes.ascent_2d.declare_air_options``).
+Boundary conditions and linkages are the trajectory's business (``launchtraj.ascent``), so
+each phase can also be solved alone.
 """
 
 from __future__ import annotations
@@ -30,13 +32,15 @@ from launchtraj.phases.common import (
 )
 
 
-def _ode_kwargs(planet, atmosphere, drag_table):
-    return {"planet": planet, "atmosphere": atmosphere, "drag_table": drag_table}
+def _ode_kwargs(planet, atmosphere, drag_table, air=None):
+    """ODE options; ``air`` adds ``atmosphere_options`` / ``drag_coefficient``."""
+    return {"planet": planet, "atmosphere": atmosphere, "drag_table": drag_table,
+            **(air or {})}
 
 
 def _phase_2d(estimate, vehicle, guidance, guidance_options, transcription, num_segments,
-              order, planet, atmosphere, drag_table, timed, segment_ends=None):
-    ode_kwargs = _ode_kwargs(planet, atmosphere, drag_table)
+              order, planet, atmosphere, drag_table, timed, segment_ends=None, air=None):
+    ode_kwargs = _ode_kwargs(planet, atmosphere, drag_table, air)
     ode_kwargs.update(guidance=guidance, guidance_options=guidance_options or {})
     phase = dm.Phase(ode_class=Ascent2DODE, ode_init_kwargs=ode_kwargs,
                      transcription=make_transcription(transcription, num_segments, order,
@@ -61,7 +65,7 @@ def _phase_2d(estimate, vehicle, guidance, guidance_options, transcription, num_
 def vertical_liftoff_phase(estimate: PhaseEstimate, vehicle: dict, transcription="radau",
                            num_segments: int = 3, order: int = 3, planet: Planet = EARTH,
                            atmosphere: str = "standard", drag_table=None,
-                           segment_ends=None) -> dm.Phase:
+                           segment_ends=None, air=None) -> dm.Phase:
     """Vertical lift-off (seed eq 6.5) on the 1D ``VerticalRiseODE``: states radius, speed, mass.
 
     Pitch and flight-path angle stay at 90 deg, longitude is constant; no time targets (the
@@ -69,7 +73,7 @@ def vertical_liftoff_phase(estimate: PhaseEstimate, vehicle: dict, transcription
     equatorial launch) feeds the centripetal term.
     """
     phase = dm.Phase(ode_class=VerticalRiseODE,
-                     ode_init_kwargs=_ode_kwargs(planet, atmosphere, drag_table),
+                     ode_init_kwargs=_ode_kwargs(planet, atmosphere, drag_table, air),
                      transcription=make_transcription(transcription, num_segments, order,
                                                                    segment_ends))
     phase.set_time_options(units="s", duration_bounds=estimate.duration_bounds,
@@ -88,7 +92,7 @@ def vertical_liftoff_phase(estimate: PhaseEstimate, vehicle: dict, transcription
 def linear_pitch_over_phase(estimate: PhaseEstimate, vehicle: dict, transcription="radau",
                             num_segments: int = 3, order: int = 3, planet: Planet = EARTH,
                             atmosphere: str = "standard", drag_table=None,
-                           segment_ends=None) -> dm.Phase:
+                           segment_ends=None, air=None) -> dm.Phase:
     """Linear pitch-over (seed eq 6.6): alpha from 0 to -delta_theta_lpo over the phase.
 
     Parameter ``delta_theta_lpo`` [rad] (static, design variable, bounds 0.1-8 deg as in seed
@@ -96,7 +100,7 @@ def linear_pitch_over_phase(estimate: PhaseEstimate, vehicle: dict, transcriptio
     """
     phase = _phase_2d(estimate, vehicle, LinearPitchOverGuidanceComp, None, transcription,
                       num_segments, order, planet, atmosphere, drag_table, timed=True,
-                      segment_ends=segment_ends)
+                      segment_ends=segment_ends, air=air)
     phase.add_parameter("delta_theta_lpo", val=estimate.parameters.get("delta_theta_lpo",
                                                                        np.deg2rad(1.5)),
                         units="rad", opt=True, lower=np.deg2rad(0.1), upper=np.deg2rad(8.0),
@@ -107,7 +111,8 @@ def linear_pitch_over_phase(estimate: PhaseEstimate, vehicle: dict, transcriptio
 def exponential_decay_phase(estimate: PhaseEstimate, vehicle: dict, transcription="radau",
                             num_segments: int = 3, order: int = 3, planet: Planet = EARTH,
                             atmosphere: str = "standard", drag_table=None, segment_ends=None,
-                            decay_rate: float = 3.0, normalized: bool = True) -> dm.Phase:
+                            air=None, decay_rate: float = 3.0,
+                            normalized: bool = True) -> dm.Phase:
     """Exponential decay of the angle of attack (seed eq 6.7), from -delta_theta_lpo to 0.
 
     ``normalized=True`` (default) makes alpha reach exactly 0 at the end, so pitch is
@@ -118,7 +123,7 @@ def exponential_decay_phase(estimate: PhaseEstimate, vehicle: dict, transcriptio
     phase = _phase_2d(estimate, vehicle, ExponentialDecayGuidanceComp,
                       {"decay_rate": decay_rate, "normalized": normalized}, transcription,
                       num_segments, order, planet, atmosphere, drag_table, timed=True,
-                      segment_ends=segment_ends)
+                      segment_ends=segment_ends, air=air)
     phase.add_parameter("delta_theta_lpo", val=estimate.parameters.get("delta_theta_lpo",
                                                                        np.deg2rad(1.5)),
                         units="rad", opt=True, lower=np.deg2rad(0.1), upper=np.deg2rad(8.0),
@@ -129,7 +134,7 @@ def exponential_decay_phase(estimate: PhaseEstimate, vehicle: dict, transcriptio
 def gravity_turn_phase(estimate: PhaseEstimate, vehicle: dict, transcription="radau",
                        num_segments: int = 3, order: int = 3, planet: Planet = EARTH,
                        atmosphere: str = "standard", drag_table=None,
-                       segment_ends=None) -> dm.Phase:
+                       segment_ends=None, air=None) -> dm.Phase:
     """Gravity turn (seed eq 6.8): pitch = flight-path angle, no time targets, no parameters.
 
     Its end is an event (altitude 50 km in the seed): a final boundary constraint on a free
@@ -137,13 +142,13 @@ def gravity_turn_phase(estimate: PhaseEstimate, vehicle: dict, transcription="ra
     """
     return _phase_2d(estimate, vehicle, GravityTurnGuidanceComp, None, transcription,
                      num_segments, order, planet, atmosphere, drag_table, timed=False,
-                     segment_ends=segment_ends)
+                     segment_ends=segment_ends, air=air)
 
 
 def bilinear_tangent_phase(estimate: PhaseEstimate, vehicle: dict, transcription="radau",
                            num_segments: int = 5, order: int = 3, planet: Planet = EARTH,
                            atmosphere: str = "standard", drag_table=None, segment_ends=None,
-                           amplitude_base: float = 100.0) -> dm.Phase:
+                           air=None, amplitude_base: float = 100.0) -> dm.Phase:
     """Bilinear tangent law (seed eq 6.9) from pitch_initial to pitch_final.
 
     Parameters (static, design variables): ``xi`` [-] in [-1, 1], ``pitch_initial`` [rad]
@@ -152,7 +157,8 @@ def bilinear_tangent_phase(estimate: PhaseEstimate, vehicle: dict, transcription
     """
     phase = _phase_2d(estimate, vehicle, BilinearTangentGuidanceComp,
                       {"amplitude_base": amplitude_base}, transcription, num_segments, order,
-                      planet, atmosphere, drag_table, timed=True, segment_ends=segment_ends)
+                      planet, atmosphere, drag_table, timed=True, segment_ends=segment_ends,
+                      air=air)
     par = estimate.parameters
     phase.add_parameter("xi", val=par.get("xi", 0.0), units=None, opt=True, lower=-1.0,
                         upper=1.0, static_target=True, targets=["xi"])

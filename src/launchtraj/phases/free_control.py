@@ -31,7 +31,7 @@ def free_control_phase(estimate: PhaseEstimate, vehicle: dict, transcription="ra
                        num_segments: int = 20, order: int = 3, planet: Planet = EARTH,
                        atmosphere: str = "standard", drag_table=None, segment_ends=None,
                        throttle: bool = False, throttle_min: float = 0.1,
-                       pitch_bounds=PITCH_BOUNDS) -> dm.Phase:
+                       pitch_bounds=PITCH_BOUNDS, air=None) -> dm.Phase:
     """2D ascent phase (seed eq 6.1-6.4) steered by a free pitch history.
 
     Controls
@@ -45,11 +45,12 @@ def free_control_phase(estimate: PhaseEstimate, vehicle: dict, transcription="ra
         seed vehicle, hence a non-zero default floor; ``throttle=False`` keeps the ODE's
         default of 1 (full throttle, as in the guidance-law phases).
 
+    ``air``: extra ODE options (``atmosphere_options``, ``drag_coefficient``).
     The scaling of states and time comes from ``estimate`` (``phases.common``); the control
     guess is the caller's (``set_control_val`` or ``launchtraj.initial_guess``).
     """
     ode_kwargs = {"planet": planet, "atmosphere": atmosphere, "drag_table": drag_table,
-                  "guidance": None}
+                  "guidance": None, **(air or {})}
     phase = dm.Phase(ode_class=Ascent2DODE, ode_init_kwargs=ode_kwargs,
                      transcription=make_transcription(transcription, num_segments, order,
                                                       segment_ends))
