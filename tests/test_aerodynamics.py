@@ -9,6 +9,9 @@ from partials import PartialsCase, assert_partials
 from scipy.interpolate import CubicSpline
 
 from launchtraj.components.aerodynamics.aero_coefficients_table import AeroCoefficientsTableComp
+from launchtraj.components.aerodynamics.constant_drag_coefficient import (
+    ConstantDragCoefficientComp,
+)
 from launchtraj.components.aerodynamics.drag_coefficient import DragCoefficientComp
 from launchtraj.components.aerodynamics.drag_force import DragForceComp
 from launchtraj.components.aerodynamics.dynamic_pressure import DynamicPressureComp
@@ -66,6 +69,8 @@ NN = MACH_CASES.size
 TABLE_2D = example_table()
 
 PARTIALS_CASES = [
+    PartialsCase(ConstantDragCoefficientComp, {"drag_coefficient_scale": 1.13},
+                 {"num_nodes": NN, "value": 0.5}),
     PartialsCase(DynamicPressureComp, {"density": RNG.uniform(1e-4, 1.2, NN),
                                        "speed": RNG.uniform(50.0, 3000.0, NN)},
                  {"num_nodes": NN}),
@@ -309,3 +314,13 @@ def test_2d_loader_missing_file_and_too_few_angles(tmp_path):
     path = _write(tmp_path, _grid_body(_full_rows(alphas=(-2, 0, 2))))
     with pytest.raises(AeroTableError, match="3 distinct alpha_deg"):
         load_aero_table_2d(path)
+
+
+def test_constant_drag_coefficient_is_scaled_value_at_every_node():
+    prob = om.Problem(reports=False)
+    prob.model.add_subsystem("c", ConstantDragCoefficientComp(num_nodes=4, value=0.5),
+                             promotes=["*"])
+    prob.setup()
+    prob.set_val("drag_coefficient_scale", 1.2)
+    prob.run_model()
+    np.testing.assert_array_equal(prob.get_val("drag_coefficient"), np.full(4, 0.6))

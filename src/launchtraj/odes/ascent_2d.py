@@ -2,6 +2,9 @@
 
 import openmdao.api as om
 
+from launchtraj.components.aerodynamics.constant_drag_coefficient import (
+    ConstantDragCoefficientComp,
+)
 from launchtraj.components.aerodynamics.drag_coefficient import DragCoefficientComp
 from launchtraj.components.aerodynamics.drag_force import DragForceComp
 from launchtraj.components.aerodynamics.dynamic_pressure import DynamicPressureComp
@@ -64,13 +67,9 @@ def add_air_models(group, nn, options):
                             DragCoefficientComp(num_nodes=nn, table=options["drag_table"]),
                             promotes=["*"])
     else:
-        # Linear in the scale; ExecComp's complex-step partials are exact for it.
-        group.add_subsystem("drag_coefficient", om.ExecComp(
-            f"drag_coefficient = drag_coefficient_scale * {float(cd_const)!r}",
-            drag_coefficient={"shape": (nn,), "units": None},
-            drag_coefficient_scale={"shape": (1,), "units": None, "val": 1.0,
-                                    "tags": ["dymos.static_target"]}),
-            promotes=["*"])
+        group.add_subsystem("drag_coefficient",
+                            ConstantDragCoefficientComp(num_nodes=nn, value=float(cd_const)),
+                            promotes=["*"])
 
 
 

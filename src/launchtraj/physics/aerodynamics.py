@@ -8,8 +8,10 @@ equations of motion resolve them.
 Coefficients come either from a zero-lift Cd(Mach) table (``DragCoefficientTable``, PCHIP) or
 from a Cd, Cl(Mach, alpha) grid (``AeroCoefficientTable2D``, Akima); each is multiplied by a
 scale factor that is a model input, so an MDAO study can vary the aerodynamics without a new
-table. A constant-Cd model needs no kernel: feed ``drag_coefficient`` to ``drag_force``.
+table. A constant Cd (``constant_drag_coefficient``) is scaled the same way.
 """
+
+import numpy as np
 
 
 def dynamic_pressure(inputs, derivs):
@@ -33,6 +35,15 @@ def drag_coefficient(inputs, derivs, table):
         return out, None
     return out, {("drag_coefficient", "mach"): s * dcd0,
                  ("drag_coefficient", "drag_coefficient_scale"): cd0}
+
+
+def constant_drag_coefficient(inputs, derivs, value):
+    """Cd = scale * value: a Mach-independent drag coefficient (benchmark P1's Cd = 0.5)."""
+    s = inputs["drag_coefficient_scale"]
+    out = {"drag_coefficient": s * value}
+    if not derivs:
+        return out, None
+    return out, {("drag_coefficient", "drag_coefficient_scale"): np.full_like(s, value)}
 
 
 def aero_coefficients(inputs, derivs, table):
