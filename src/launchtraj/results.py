@@ -166,6 +166,9 @@ def run_collocation(prepared, out_dir: Path, record: bool, progress: bool, log) 
     settings = prepared.settings
     kw = settings.solve_kwargs()
     level = 5 if progress else 0
+    if settings.optimizer == "pyoptsparse-ipopt":
+        kw["driver_options"]["opt_settings"]["print_level"] = level
+        kw["driver_options"]["print_results"] = progress
     if "print_level" in params:
         kw["print_level"] = level
     else:
@@ -197,6 +200,11 @@ def run_collocation(prepared, out_dir: Path, record: bool, progress: bool, log) 
         for p in names:
             t = np.ravel(prob.get_val(f"traj.{p}.timeseries.time"))
             phase_times[p] = (float(t[0]), float(t[-1]))
+    iterations, message = res["ipopt_iterations"], res["ipopt_message"]
+    if iterations is None:  # not the IpoptDriver: scipy's result (ScipyOptimizeDriver)
+        scipy_result = getattr(prob.driver, "_scipy_optimize_result", None)
+        iterations = getattr(scipy_result, "nit", None)
+        message = None if scipy_result is None else str(scipy_result.message)
     design = {}
     for k, v in res["design"].items():
         name, factor = _DESIGN_UNITS.get(k, (k, 1.0))
@@ -206,7 +214,7 @@ def run_collocation(prepared, out_dir: Path, record: bool, progress: bool, log) 
         "optimizer": settings.optimizer, "transcription": settings.transcription,
         "grid": settings.grid, "num_segments": settings.num_segments, "order": settings.order,
         "num_nodes": res["num_nodes"], "guess": res["guess"],
-        "iterations": res["ipopt_iterations"], "iterations_kind": "optimizer iterations",
+        "iterations": iterations, "iterations_kind": "optimizer iterations",
         "wall_time_s": res["wall_time"],
         "objective": res["propellant_mass"],
         "objective_name": "propellant_mass_kg (minimized as the lift-off mass; the final mass "
@@ -235,7 +243,7 @@ def run_collocation(prepared, out_dir: Path, record: bool, progress: bool, log) 
                    for p in names},
         "design": design,
         "ipopt_status": res["ipopt_status"], "ipopt_message": res["ipopt_message"],
-        "optimizer_message": res["ipopt_message"],
+        "optimizer_message": message,
         "recording": recording,
         "cases_file": str(cases_path) if record and "recorder" in kw else None,
     }

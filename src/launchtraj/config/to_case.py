@@ -413,9 +413,23 @@ def _settings(config: MissionConfig, issues: _Issues) -> SolverSettings:
         segments = dict(seed if s.grid == "seed" else coarse)
         if not config.plan.vertical_liftoff:
             segments.pop("liftoff", None)
-    driver = {"max_iter": s.max_iter, "tol": s.tol}
-    if s.ipopt_options:
-        driver["ipopt_options"] = dict(s.ipopt_options)
+    # driver_options are the chosen driver's own constructor options (launchtraj.solvers)
+    if s.optimizer == "ipopt":
+        driver = {"max_iter": s.max_iter, "tol": s.tol}
+        if s.ipopt_options:  # replace the library's IPOPT defaults, as the file lists them
+            driver["ipopt_options"] = dict(s.ipopt_options)
+    elif s.optimizer == "slsqp":
+        driver = {"maxiter": s.max_iter, "tol": s.tol}
+    else:  # pyoptsparse-ipopt: the IPOPT options go to opt_settings
+        driver = {"opt_settings": {"mu_strategy": "adaptive", "constr_viol_tol": 1e-8,
+                                   "max_iter": s.max_iter, "tol": s.tol,
+                                   **dict(s.ipopt_options)}}
+        try:
+            import pyoptsparse  # noqa: F401
+        except ImportError:
+            issues.add("solver.optimizer", "pyOptSparse is not installed (it is not on PyPI: "
+                       "conda-forge or a source build); use optimizer = \"ipopt\"",
+                       s.optimizer)
     if s.optimizer != "ipopt" and "optimizer" not in _solve_params():
         issues.unsupported("solver.optimizer", "this version of launchtraj.ascent.solve drives "
                                                "IPOPT only", s.optimizer)
