@@ -670,7 +670,10 @@ def build_problem(case: AscentCase | None = None, transcription="radau",
     prob = om.Problem(model=model, reports=False)
     prob.driver = make_driver(optimizer, **_driver_options(optimizer, print_level,
                                                            driver_options))
-    prob.driver.declare_coloring()
+    # Total sparsity from one full jacobian: OpenMDAO fills the sub-jacobians with random
+    # values while detecting it (randomize_subjacs), so a second or third pass (the default
+    # is 3) only repeats the same structure; at 400 nodes each pass costs ~1 s (benchmarks/).
+    prob.driver.declare_coloring(num_full_jacs=1)
     if recorder is not None:
         prob.recorder_path = _add_recorder(prob.driver, recorder)
     prob.setup()
