@@ -158,30 +158,21 @@ def _orbit(orbit: dict) -> dict:
 
 def run_collocation(prepared, out_dir: Path, record: bool, progress: bool, log) -> Outcome:
     """``ascent.solve`` with the recorder and IPOPT's iteration log (print_level 5)."""
-    import inspect
-
     from launchtraj import ascent, plots
 
-    params = set(inspect.signature(ascent.solve).parameters)
     settings = prepared.settings
     kw = settings.solve_kwargs()
     level = 5 if progress else 0
     if settings.optimizer == "pyoptsparse-ipopt":
         kw["driver_options"]["opt_settings"]["print_level"] = level
         kw["driver_options"]["print_results"] = progress
-    if "print_level" in params:
-        kw["print_level"] = level
-    else:
-        kw["driver_options"]["print_level"] = level
+    kw["print_level"] = level
     cases_path = out_dir / CASES_NAME
     recording = "off (output.record = false or --no-record)"
     if record:
-        if "recorder" in params:
-            kw["recorder"] = str(cases_path.resolve())
-            recording = ("OpenMDAO SqliteRecorder on the driver: design variables, objective "
-                         "and constraints at every iteration")
-        else:
-            recording = "not available: this launchtraj.ascent.solve has no recorder keyword"
+        kw["recorder"] = str(cases_path.resolve())
+        recording = ("OpenMDAO SqliteRecorder on the driver: design variables, objective and "
+                     "constraints at every iteration")
     log(f"solving {prepared.config.mission.name!r}: plan {prepared.config.plan.kind}, "
         f"{settings.transcription} order {settings.order}, grid {settings.grid} "
         f"{settings.num_segments}, {settings.optimizer} (max_iter {settings.max_iter}, "

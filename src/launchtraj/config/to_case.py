@@ -22,9 +22,8 @@ Mapping (docs/config.md, "Mapping to the solver"):
 from __future__ import annotations
 
 import dataclasses
-import inspect
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -81,13 +80,11 @@ class SolverSettings:
     tol: float
     driver_options: dict
     simulate: bool
-    extra: dict = field(default_factory=dict)
-    """Further ``solve()`` keywords (atmosphere / drag table while AscentCase has no field)."""
 
     def solve_kwargs(self) -> dict:
         kw = {"transcription": self.transcription, "num_segments": self.num_segments,
               "order": self.order, "simulate": self.simulate,
-              "driver_options": dict(self.driver_options), **self.extra}
+              "driver_options": dict(self.driver_options)}
         if self.optimizer != "ipopt":
             kw["optimizer"] = self.optimizer
         return kw
@@ -128,14 +125,6 @@ class _Issues:
     def raise_if_any(self):
         if self.items:
             raise ConfigError(self.items)
-
-
-def _case_fields() -> set:
-    return {f.name for f in dataclasses.fields(ascent.AscentCase)}
-
-
-def _solve_params() -> set:
-    return set(inspect.signature(ascent.solve).parameters)
 
 
 def perigee_relative_speed(config: MissionConfig) -> float:
@@ -277,16 +266,14 @@ def to_ascent_case(config: MissionConfig) -> ascent.AscentCase:
     Raises ``ConfigError`` naming every key the library cannot honour.
     """
     issues = _Issues(config)
-    case, _ = _case_and_extra(config, issues)
+    case = _case(config, issues)
     issues.raise_if_any()
     return case
 
 
-def _case_and_extra(config: MissionConfig, issues: _Issues):
-    """(AscentCase or None, extra solve() keywords); problems go to ``issues``."""
+def _case(config: MissionConfig, issues: _Issues):
+    """The AscentCase, or None with the problems in ``issues``."""
     _common_checks(config, issues)
-    fields = _case_fields()
-    solve_params = _solve_params()
     stage = config.stages[0]
     plan = config.plan
     design, bounds, fixed = _design(config)
@@ -335,69 +322,20 @@ def _case_and_extra(config: MissionConfig, issues: _Issues):
     if final_mass is not None and final_mass == kw["vehicle"]["dry_mass"]:
         final_mass = None  # the library's default: burn to the dry mass
 
-    extra = {}
-    wanted = {  # field: (value, neutral value, key named when it cannot be honoured, what)
-        "atmosphere": (atmosphere, "standard", "atmosphere.model", config.atmosphere.model),
-        "atmosphere_options": (atmosphere_options, {}, "atmosphere", None),
-        "drag_table": (drag_table, None, "aerodynamics.drag_table", None),
-        "drag_coefficient": (cd, None, "aerodynamics.drag_coefficient", cd),
-        "initial_state": (initial, None, "initial_state.kind", config.initial_state.kind),
-        "final_mass": (final_mass, None, "target.final_mass_kg", final_mass),
-        "design_bounds": (bounds, {}, "plan.design", None),
-        "design_fixed": (fixed, frozenset(), "plan.design", None),
-    }
-    for name, (value, neutral, key, shown) in wanted.items():
-        if name in fields:
-            kw[name] = value
-        elif name in ("atmosphere", "drag_table") and name in solve_params:
-            extra[name] = value  # solve() has the keyword
-        elif name == "drag_coefficient" and value is not None and "drag_table" in solve_params:
-            # a constant Cd is a flat table (PCHIP with flat extrapolation: exactly constant)
-            extra["drag_table"] = DragCoefficientTable([0.0, 10.0], [value, value],
-                                                       source=f"constant Cd {value:g}")
-        elif name == "design_bounds":
-            _check_builtin_bounds(config, bounds, issues)
-        elif value != neutral and value is not None:
-            issues.unsupported(key, f"this version of launchtraj.ascent.AscentCase has no "
-                                    f"{name!r} field", MISSING if shown is None else shown)
+    kw.update(atmosphere=atmosphere, atmosphere_options=atmosphere_options,
+              drag_table=drag_table, drag_coefficient=cd, initial_state=initial,
+              final_mass=final_mass, design_bounds=bounds, design_fixed=fixed)
     if issues.items:
-        return None, extra
+        return None
     try:
-        return ascent.AscentCase(**kw), extra
+        return ascent.AscentCase(**kw)
     except ValueError as exc:  # the library names the field; the file key is close to it
         issues.add("<config>", f"the solver rejects this case: {exc}")
-        return None, extra
-
-
-_BUILTIN_BOUNDS = {"liftoff_altitude": (150.0, 300.0),
-                   "delta_theta_lpo": (math.radians(0.1), math.radians(8.0)),
-                   "pitch_over_duration": (1.0, 40.0), "decay_duration": (1.0, 80.0),
-                   "xi": (-1.0, 1.0), "delta_theta_btl": (math.radians(-60.0),
-                                                           math.radians(60.0)),
-                   "pitch_final": (math.radians(-50.0), math.radians(60.0))}
-"""The bounds hard-coded in launchtraj.ascent / phases before ``design_bounds`` existed."""
-
-
-def _check_builtin_bounds(config, bounds, issues):
-    """Without ``AscentCase.design_bounds`` only the built-in bounds can be honoured."""
-    names = {v[0]: k for k, v in DESIGN_NAMES.items()}
-    relevant = bounds if config.plan.kind == "guidance" else {
-        "liftoff_altitude": bounds["liftoff_altitude"]}
-    for name, (lo, hi) in relevant.items():
-        if name == "propellant_mass":
-            issues.unsupported("stages[0].propellant_mass_min_kg", "propellant-mass bounds "
-                               "need AscentCase.design_bounds")
-            continue
-        blo, bhi = _BUILTIN_BOUNDS[name]
-        if not (math.isclose(lo, blo, rel_tol=1e-9, abs_tol=1e-12)
-                and math.isclose(hi, bhi, rel_tol=1e-9, abs_tol=1e-12)):
-            key = names[name]
-            issues.unsupported(f"plan.design.{key}", "bounds other than the built-in ones "
-                               "need AscentCase.design_bounds")
+        return None
 
 
 def solver_settings(config: MissionConfig) -> SolverSettings:
-    """``solve()`` settings of a collocation config (``extra`` is filled by ``prepare``)."""
+    """``solve()`` settings of a collocation config."""
     issues = _Issues(config)
     settings = _settings(config, issues)
     issues.raise_if_any()
@@ -430,9 +368,6 @@ def _settings(config: MissionConfig, issues: _Issues) -> SolverSettings:
             issues.add("solver.optimizer", "pyOptSparse is not installed (it is not on PyPI: "
                        "conda-forge or a source build); use optimizer = \"ipopt\"",
                        s.optimizer)
-    if s.optimizer != "ipopt" and "optimizer" not in _solve_params():
-        issues.unsupported("solver.optimizer", "this version of launchtraj.ascent.solve drives "
-                                               "IPOPT only", s.optimizer)
     return SolverSettings(transcription=s.transcription, grid=s.grid, num_segments=segments,
                           order=s.order, optimizer=s.optimizer, max_iter=s.max_iter, tol=s.tol,
                           driver_options=driver, simulate=s.simulate)
@@ -533,8 +468,7 @@ def prepare(config: MissionConfig) -> Prepared:
                                        config.plan.gravity_turn_end_altitude_m))
         return Prepared(config, "shooting", case, shooting=shooting)
     issues = _Issues(config)
-    case, extra = _case_and_extra(config, issues)
+    case = _case(config, issues)
     settings = _settings(config, issues)
     issues.raise_if_any()
-    settings = dataclasses.replace(settings, extra=extra)
     return Prepared(config, "collocation", case, settings=settings)
