@@ -202,7 +202,7 @@ def test_p1_config():
     p = c.plan
     assert (p.kind, p.vertical_liftoff, p.phases) == ("free_pitch", False, ("ascent",))
     assert (p.pitch_min_deg, p.pitch_max_deg) == (-90.0, 90.0)
-    assert p.gravity_turn_end_altitude_m is None
+    assert p.gravity_turn_end_altitude_m == 50.0e3  # read by every plan (initial guess)
     assert (c.solver.grid, dict(c.solver.segments)) == ("explicit", {"ascent": 20})
     assert ideal_delta_v(c) is None  # no bound on the free propellant of an in-flight start
     assert c.warnings == ()

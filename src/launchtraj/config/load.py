@@ -496,12 +496,12 @@ class _Loader:
                                     f"(vertical_liftoff = {str(lift).lower()}) flies "
                                     f"{list(expected)} in this order", listed)
                 ok = False
-        gt_end = pmin = pmax = None
-        if kind == "guidance":
-            gt_end = sec.number("gravity_turn_end_altitude_m", 50.0e3, gt=0.0,
-                                why="an altitude")
-            ok = ok and gt_end is not None
-        else:
+        pmin = pmax = None
+        # Every plan reads it: the free plans' automatic initial guess flies the guidance laws
+        # (with [plan.design]) up to this altitude, so switching plan needs no other edit.
+        gt_end = sec.number("gravity_turn_end_altitude_m", 50.0e3, gt=0.0, why="an altitude")
+        ok = ok and gt_end is not None
+        if kind != "guidance":
             pmin = sec.number("pitch_min_deg", -90.0, ge=-90.0, le=90.0, why="a pitch angle")
             pmax = sec.number("pitch_max_deg", 90.0, ge=-90.0, le=90.0, why="a pitch angle")
             ok = ok and None not in (pmin, pmax)
@@ -569,7 +569,15 @@ class _Loader:
             sec.finish()
             return None
         sec.context = f'method = "{method}"'
-        optimizer = sec.string("optimizer", OPTIMIZERS[method][0], choices=OPTIMIZERS[method])
+        if method == "shooting":
+            sec.other_variant.update(("transcription", "order", "grid", "segments", "ipopt"))
+            if sec.data.get("optimizer") in OPTIMIZERS["collocation"]:
+                sec.other_variant.add("optimizer")  # a collocation optimizer: COBYLA is used
+        if "optimizer" in sec.other_variant:
+            optimizer = OPTIMIZERS[method][0]
+        else:
+            optimizer = sec.string("optimizer", OPTIMIZERS[method][0],
+                                   choices=OPTIMIZERS[method])
         max_iter = sec.integer("max_iter", 500, ge=1)
         tol = sec.number("tol", 1.0e-6, gt=0.0, lt=1.0)
         simulate = sec.boolean("simulate", True)
@@ -600,7 +608,7 @@ class _Loader:
         if optimizer is not None and "ipopt" in optimizer:
             ipopt = self.ipopt_options(sec)
             vals.append(ipopt)
-        elif sec.has("ipopt"):
+        elif sec.has("ipopt") and method != "shooting":
             sec.used.add("ipopt")
             if optimizer is not None:  # an unknown optimizer is reported already
                 sec.error("ipopt", f'IPOPT options given but optimizer = "{optimizer}"',

@@ -61,6 +61,9 @@ class Section:
         self.allowed = tuple(allowed)
         self.used: set[str] = set()
         self.context = ""
+        # Schema keys of another variant (e.g. collocation settings with method = "shooting"):
+        # kept in the file so that switching variant is a one-key edit; warned, not rejected.
+        self.other_variant: set[str] = set()
 
     # ------------------------------------------------------------------------------ helpers
     def key(self, name: str) -> str:
@@ -179,6 +182,9 @@ class Section:
                 continue
             if name in self.allowed:
                 where = f" with {self.context}" if self.context else " here"
-                self.error(name, f"key not used{where}", self.data[name])
+                if name in self.other_variant:
+                    self.col.warn(self.key(name), f"ignored{where}", self.data[name])
+                else:
+                    self.error(name, f"key not used{where}", self.data[name])
             else:
                 self.error(name, "unknown key; " + closest(name, self.allowed, "valid keys"))

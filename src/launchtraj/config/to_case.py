@@ -281,9 +281,8 @@ def _case(config: MissionConfig, issues: _Issues):
           "target_speed": perigee_relative_speed(config), "target_flight_path_angle": 0.0,
           "design": design, "planet": config.planet, "plan": plan.kind,
           "throttle_min": stage.throttle_min}
-    if plan.kind == "guidance":
-        kw["gravity_turn_end_altitude"] = plan.gravity_turn_end_altitude_m
-    else:
+    kw["gravity_turn_end_altitude"] = plan.gravity_turn_end_altitude_m
+    if plan.kind != "guidance":
         if (plan.pitch_min_deg, plan.pitch_max_deg) != (-90.0, 90.0):
             issues.unsupported("plan.pitch_min_deg" if plan.pitch_min_deg != -90.0
                                else "plan.pitch_max_deg",
