@@ -807,7 +807,7 @@ def solve(case: AscentCase | None = None, transcription="radau",
     The same keys for every plan: ``plan``, ``guess`` (kind), ``guess_time``, ``success``
     (IPOPT status 0/1), ``converged`` (success and the final state within
     ``CONVERGED_TOLERANCES`` of the target), ``ipopt_status``, ``ipopt_message``,
-    ``ipopt_iterations``, ``wall_time`` (run_problem), ``propellant_mass``, ``liftoff_mass``,
+    ``ipopt_iterations``, ``wall_time`` (run_driver), ``propellant_mass``, ``liftoff_mass``,
     ``burn_time``, ``final``, ``final_altitude``, ``final_errors``, ``design`` (``DESIGN_KEYS``),
     ``throttle_range`` (min, max over the nodes), ``max_dynamic_pressure``, ``num_nodes``,
     ``orbit`` (``final_orbit``), ``phases`` (names in flight order), ``phase_times``
@@ -826,7 +826,9 @@ def solve(case: AscentCase | None = None, transcription="radau",
                                      print_level=print_level)
     names = case.phases
     t0 = _time.perf_counter()
-    result = dm.run_problem(prob, run_driver=True, simulate=False)
+    # The driver alone: dm.run_problem would add grid refinement (not used) and a solution
+    # database in the work directory (seconds of setup recording on large grids).
+    result = prob.run_driver()
     wall = _time.perf_counter() - t0
     drv = prob.driver
     m0 = float(prob.get_val(f"traj.{names[0]}.timeseries.mass")[0, 0])
