@@ -286,6 +286,7 @@ def test_total_derivatives_match_finite_differences():
     for d in data.values():
         ref = np.abs(d["J_fd"]).max()
         if ref > 0:
-            worst = max(worst, float(np.abs(d["J_rev"] - d["J_fd"]).max() / ref))
+            analytic = d["J_fwd"] if "J_fwd" in d else d["J_rev"]  # the problem's mode
+            worst = max(worst, float(np.abs(analytic - d["J_fd"]).max() / ref))
     assert len(data) > 100
     assert worst < 1e-4  # measured 2e-6: the central-difference truncation error

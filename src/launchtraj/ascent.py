@@ -673,10 +673,13 @@ def build_problem(case: AscentCase | None = None, transcription="radau",
     # Total sparsity from one full jacobian: OpenMDAO fills the sub-jacobians with random
     # values while detecting it (randomize_subjacs), so a second or third pass (the default
     # is 3) only repeats the same structure; at 400 nodes each pass costs ~1 s (benchmarks/).
-    prob.driver.declare_coloring(num_full_jacs=1)
+    prob.driver.declare_coloring(num_full_jacs=1, show_summary=print_level > 0)
     if recorder is not None:
         prob.recorder_path = _add_recorder(prob.driver, recorder)
-    prob.setup()
+    # Forward mode: the total coloring is then a column coloring only. In 'auto' OpenMDAO also
+    # computes the reverse and the bidirectional colorings to pick the best, in pure Python:
+    # at 400 nodes that took 5.7 s of an 8.1 s P1 solve, for 14 colors either way.
+    prob.setup(mode="fwd")
     prob.guess_info = set_group_guess(prob, model, guess)
     return prob, model.traj, case
 

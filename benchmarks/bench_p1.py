@@ -1,0 +1,76 @@
+"""Benchmark P1 (BENCHMARKS.md): launchtraj (Dymos Radau + IpoptDriver) vs a CasADi + IPOPT peer.
+
+Both solve the seed SSTO with free pitch from the same in-flight start with the same models, at
+the same grid: K intervals of 3 Radau (LGR) collocation points, 3K + 1 state nodes
+(K = 16, 33, 66, 133 for about 50, 100, 200, 400 nodes). Timed: problem build + solve, imports
+and a warm-up excluded (the peer's warm-up loads the IPOPT plugin, the library's imports
+dymos). The library's case is read from ``benchmarks/p1.toml``, so the figures are those of
+``launchtraj solve benchmarks/p1.toml`` (without its simulate() check and output files).
+
+Run: python benchmarks/bench_p1.py [--repeats 3] [--sizes 16,33,66,133]
+"""
+
+from __future__ import annotations
+
+import argparse
+import statistics
+import time
+from pathlib import Path
+
+from launchtraj import ascent
+
+HERE = Path(__file__).parent
+
+
+def library_case():
+    """P1 as ``launchtraj solve benchmarks/p1.toml`` reads it."""
+    from launchtraj.config import load
+    from launchtraj.config.to_case import to_ascent_case
+
+    return to_ascent_case(load(HERE / "p1.toml")), "benchmarks/p1.toml"
+
+
+def solve_library(case, k: int) -> dict:
+    t0 = time.perf_counter()
+    res = ascent.solve(case, num_segments={"ascent": k}, simulate=False)
+    wall = time.perf_counter() - t0
+    return {"objective_kg": res["liftoff_mass"], "iterations": res["ipopt_iterations"],
+            "success": res["converged"], "wall_time_s": wall}
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--repeats", type=int, default=3)
+    parser.add_argument("--sizes", default="16,33,66,133")
+    args = parser.parse_args(argv)
+    sizes = [int(s) for s in args.sizes.split(",")]
+    try:
+        from p1_casadi import solve_p1
+    except ImportError as exc:  # casadi is a benchmark-only dependency
+        raise SystemExit(f"the CasADi peer needs casadi (pip install -r "
+                         f"benchmarks/requirements.txt): {exc}") from exc
+    case, source = library_case()
+    solve_p1(7, num_intervals=2)  # warm-ups: IPOPT plugin, first-call caches
+    solve_library(case, 2)
+    print(f"P1, library case from {source}; median wall of {args.repeats} repeats\n")
+    head = (f"{'K':>4} {'nodes':>5} | {'launchtraj m0 [kg]':>18} {'it':>3} {'wall [s]':>8} | "
+            f"{'CasADi m0 [kg]':>15} {'it':>3} {'wall [s]':>8} | {'rel diff':>9} {'ratio':>6}")
+    print(head)
+    print("-" * len(head))
+    rows = []
+    for k in sizes:
+        lib = [solve_library(case, k) for _ in range(args.repeats)]
+        peer = [solve_p1(3 * k + 1, num_intervals=k) for _ in range(args.repeats)]
+        lw = statistics.median(r["wall_time_s"] for r in lib)
+        pw = statistics.median(r["wall_time_s"] for r in peer)
+        lo, po = lib[0]["objective_kg"], peer[0]["objective_kg"]
+        ok = all(r["success"] for r in lib) and all(r["success"] for r in peer)
+        rows.append((k, lo, po, lw, pw, ok))
+        print(f"{k:4d} {3 * k + 1:5d} | {lo:18.3f} {lib[0]['iterations']:3d} {lw:8.3f} | "
+              f"{po:15.3f} {peer[0]['iterations']:3d} {pw:8.3f} | {(lo - po) / po:9.1e} "
+              f"{lw / pw:6.1f}{'' if ok else '  NOT CONVERGED'}")
+    return 0 if all(r[-1] for r in rows) else 1
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
