@@ -657,7 +657,7 @@ class _Loader:
         raw = sec.string("directory", "results")
         plots = sec.boolean("plots", True)
         report = sec.boolean("report", True)
-        record = sec.boolean("record", False)
+        record = sec.boolean("record", True)
         sec.finish()
         if None in (raw, plots, report, record):
             return None

@@ -278,7 +278,7 @@ class Output:
     directory: Path
     plots: bool = True
     report: bool = True
-    record: bool = False
+    record: bool = True
 
 
 @dataclass(frozen=True)
