@@ -75,9 +75,7 @@ def test_p1_boundary_conditions_and_mass_bookkeeping(p1):
 
 
 def test_p1_against_the_live_casadi_peer(p1):
-    """Optional cross-check: runs only when casadi is installed (the stored figures above are
-    the required reference)."""
-    pytest.importorskip("casadi")
+    """The peer solved now (casadi is a test dependency), against the stored figures and us."""
     sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))
     try:
         from p1_casadi import solve_p1

@@ -28,7 +28,7 @@ import numpy as np
 import openmdao.api as om
 
 from launchtraj.constants import EARTH, G0, Planet
-from launchtraj.odes.ascent_2d import ATMOSPHERES
+from launchtraj.odes.forces import ATMOSPHERES
 from launchtraj.phases import (
     PhaseEstimate,
     bilinear_tangent_phase,

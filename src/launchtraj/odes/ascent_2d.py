@@ -2,75 +2,8 @@
 
 import openmdao.api as om
 
-from launchtraj.components.aerodynamics.constant_drag_coefficient import (
-    ConstantDragCoefficientComp,
-)
-from launchtraj.components.aerodynamics.drag_coefficient import DragCoefficientComp
-from launchtraj.components.aerodynamics.drag_force import DragForceComp
-from launchtraj.components.aerodynamics.dynamic_pressure import DynamicPressureComp
-from launchtraj.components.atmosphere.exponential import ExponentialAtmosphereComp
-from launchtraj.components.atmosphere.mach import MachNumberComp
-from launchtraj.components.atmosphere.standard import StandardAtmosphereComp
-from launchtraj.components.eom.altitude import AltitudeComp
 from launchtraj.components.eom.eom2d import Eom2DComp
-from launchtraj.components.gravity.point_mass import PointMassGravityComp
-from launchtraj.components.propulsion.mass_flow import MassFlowComp
-from launchtraj.components.propulsion.thrust import ThrustComp
-from launchtraj.constants import EARTH, Planet
-
-ATMOSPHERES = ("standard", "exponential_a", "exponential_b", "exponential")
-"""Atmosphere model names: seed 6.3.2 layered (smoothed), seed 6.3.1 a/b, custom exponential."""
-
-
-def declare_air_options(options):
-    """The atmosphere and drag options shared by the ODE groups."""
-    options.declare("atmosphere", default="standard", values=ATMOSPHERES,
-                    desc="seed 6.3.2 standard atmosphere, seed 6.3.1 exponential a/b, or "
-                         "'exponential' with atmosphere_options rho_ref, h_scale, p_ref")
-    options.declare("atmosphere_options", types=dict, default={},
-                    desc="'exponential': rho_ref [kg/m**3], h_scale [m], p_ref [Pa]; "
-                         "'standard': gamma; 'exponential_a/b': p_ref")
-    options.declare("drag_table", default=None, allow_none=True,
-                    desc="Cd(Mach) table object or CSV path; None: the shipped table")
-    options.declare("drag_coefficient", default=None, allow_none=True, types=(int, float),
-                    desc="constant Cd (times drag_coefficient_scale); when set, no table and "
-                         "no Mach number")
-
-
-def add_air_models(group, nn, options):
-    """Atmosphere, Mach and drag coefficient subsystems of an ODE group (all promoted).
-
-    With a Cd table the Mach number needs a speed of sound; the exponential models give no
-    temperature, so it comes from the standard atmosphere (only density and pressure change
-    model). With a constant ``drag_coefficient`` neither Mach nor a speed of sound is computed:
-    Cd = drag_coefficient_scale * drag_coefficient (the scale keeps its meaning for MDAO).
-    """
-    atmosphere = options["atmosphere"]
-    extra = dict(options["atmosphere_options"])
-    cd_const = options["drag_coefficient"]
-    if atmosphere == "standard":
-        atmos = StandardAtmosphereComp(num_nodes=nn, **extra)
-    else:
-        if cd_const is None:
-            group.add_subsystem("sound", StandardAtmosphereComp(num_nodes=nn),
-                                promotes_inputs=["altitude"],
-                                promotes_outputs=["speed_of_sound"])
-        model = None if atmosphere == "exponential" else atmosphere[-1]
-        if model is None and not {"rho_ref", "h_scale"} <= set(extra):
-            raise ValueError("atmosphere 'exponential' needs atmosphere_options rho_ref and "
-                             f"h_scale (and optionally p_ref), got {sorted(extra)}")
-        atmos = ExponentialAtmosphereComp(num_nodes=nn, model=model, **extra)
-    group.add_subsystem("atmosphere", atmos, promotes=["*"])
-    if cd_const is None:
-        group.add_subsystem("mach", MachNumberComp(num_nodes=nn), promotes=["*"])
-        group.add_subsystem("drag_coefficient",
-                            DragCoefficientComp(num_nodes=nn, table=options["drag_table"]),
-                            promotes=["*"])
-    else:
-        group.add_subsystem("drag_coefficient",
-                            ConstantDragCoefficientComp(num_nodes=nn, value=float(cd_const)),
-                            promotes=["*"])
-
+from launchtraj.odes.forces import add_force_models, declare_force_options
 
 
 class Ascent2DODE(om.Group):
@@ -86,8 +19,7 @@ class Ascent2DODE(om.Group):
 
     def initialize(self):
         self.options.declare("num_nodes", types=int, lower=1)
-        self.options.declare("planet", types=Planet, default=EARTH)
-        declare_air_options(self.options)
+        declare_force_options(self.options)
         self.options.declare("guidance", default=None, allow_none=True,
                              desc="guidance-law component class giving pitch, or None")
         self.options.declare("guidance_options", types=dict, default={})
@@ -95,16 +27,7 @@ class Ascent2DODE(om.Group):
     def setup(self):
         nn = self.options["num_nodes"]
         planet = self.options["planet"]
-        self.add_subsystem("altitude", AltitudeComp(num_nodes=nn, planet=planet),
-                           promotes=["*"])
-        add_air_models(self, nn, self.options)
-        self.add_subsystem("dynamic_pressure", DynamicPressureComp(num_nodes=nn),
-                           promotes=["*"])
-        self.add_subsystem("drag", DragForceComp(num_nodes=nn), promotes=["*"])
-        self.add_subsystem("thrust", ThrustComp(num_nodes=nn), promotes=["*"])
-        self.add_subsystem("mass_flow", MassFlowComp(num_nodes=nn), promotes=["*"])
-        self.add_subsystem("gravity", PointMassGravityComp(num_nodes=nn, planet=planet),
-                           promotes=["*"])
+        add_force_models(self, nn, self.options)
         guidance = self.options["guidance"]
         if guidance is not None:
             self.add_subsystem("guidance",

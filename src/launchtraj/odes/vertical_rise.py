@@ -2,15 +2,8 @@
 
 import openmdao.api as om
 
-from launchtraj.components.aerodynamics.drag_force import DragForceComp
-from launchtraj.components.aerodynamics.dynamic_pressure import DynamicPressureComp
-from launchtraj.components.eom.altitude import AltitudeComp
 from launchtraj.components.eom.vertical_rise import VerticalRiseEomComp
-from launchtraj.components.gravity.point_mass import PointMassGravityComp
-from launchtraj.components.propulsion.mass_flow import MassFlowComp
-from launchtraj.components.propulsion.thrust import ThrustComp
-from launchtraj.constants import EARTH, Planet
-from launchtraj.odes.ascent_2d import add_air_models, declare_air_options
+from launchtraj.odes.forces import add_force_models, declare_force_options
 
 
 class VerticalRiseODE(om.Group):
@@ -27,21 +20,11 @@ class VerticalRiseODE(om.Group):
 
     def initialize(self):
         self.options.declare("num_nodes", types=int, lower=1)
-        self.options.declare("planet", types=Planet, default=EARTH)
-        declare_air_options(self.options)
+        declare_force_options(self.options)
 
     def setup(self):
         nn = self.options["num_nodes"]
         planet = self.options["planet"]
-        self.add_subsystem("altitude", AltitudeComp(num_nodes=nn, planet=planet),
-                           promotes=["*"])
-        add_air_models(self, nn, self.options)
-        self.add_subsystem("dynamic_pressure", DynamicPressureComp(num_nodes=nn),
-                           promotes=["*"])
-        self.add_subsystem("drag", DragForceComp(num_nodes=nn), promotes=["*"])
-        self.add_subsystem("thrust", ThrustComp(num_nodes=nn), promotes=["*"])
-        self.add_subsystem("mass_flow", MassFlowComp(num_nodes=nn), promotes=["*"])
-        self.add_subsystem("gravity", PointMassGravityComp(num_nodes=nn, planet=planet),
-                           promotes=["*"])
+        add_force_models(self, nn, self.options)
         self.add_subsystem("eom", VerticalRiseEomComp(num_nodes=nn, planet=planet),
                            promotes=["*"])

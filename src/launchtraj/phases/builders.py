@@ -4,7 +4,7 @@ Each builder returns a configured ``dymos.Phase``: ODE and guidance component, s
 scaling from a ``PhaseEstimate`` (itself derived from the vehicle and the target), time options
 with the guidance law's ``t_phase`` / ``t_duration`` targets, vehicle quantities and guidance
 design parameters as static parameters. Every builder takes ``air``: extra ODE options
-(``atmosphere_options``, ``drag_coefficient``; ``odes.ascent_2d.declare_air_options``).
+(``atmosphere_options``, ``drag_coefficient``; ``odes.forces.declare_force_options``).
 Boundary conditions and linkages are the trajectory's business (``launchtraj.ascent``), so
 each phase can also be solved alone.
 """
@@ -89,6 +89,14 @@ def vertical_liftoff_phase(estimate: PhaseEstimate, vehicle: dict, transcription
     return phase
 
 
+def _add_delta_theta_lpo(phase, estimate: PhaseEstimate):
+    """The pitch-over angle shared by the pitch-over and decay laws (bounds of seed table 5)."""
+    phase.add_parameter("delta_theta_lpo", val=estimate.parameters.get("delta_theta_lpo",
+                                                                       np.deg2rad(1.5)),
+                        units="rad", opt=True, lower=np.deg2rad(0.1), upper=np.deg2rad(8.0),
+                        ref=np.deg2rad(2.0), static_target=True, targets=["delta_theta_lpo"])
+
+
 def linear_pitch_over_phase(estimate: PhaseEstimate, vehicle: dict, transcription="radau",
                             num_segments: int = 3, order: int = 3, planet: Planet = EARTH,
                             atmosphere: str = "standard", drag_table=None,
@@ -101,10 +109,7 @@ def linear_pitch_over_phase(estimate: PhaseEstimate, vehicle: dict, transcriptio
     phase = _phase_2d(estimate, vehicle, LinearPitchOverGuidanceComp, None, transcription,
                       num_segments, order, planet, atmosphere, drag_table, timed=True,
                       segment_ends=segment_ends, air=air)
-    phase.add_parameter("delta_theta_lpo", val=estimate.parameters.get("delta_theta_lpo",
-                                                                       np.deg2rad(1.5)),
-                        units="rad", opt=True, lower=np.deg2rad(0.1), upper=np.deg2rad(8.0),
-                        ref=np.deg2rad(2.0), static_target=True, targets=["delta_theta_lpo"])
+    _add_delta_theta_lpo(phase, estimate)
     return phase
 
 
@@ -124,10 +129,7 @@ def exponential_decay_phase(estimate: PhaseEstimate, vehicle: dict, transcriptio
                       {"decay_rate": decay_rate, "normalized": normalized}, transcription,
                       num_segments, order, planet, atmosphere, drag_table, timed=True,
                       segment_ends=segment_ends, air=air)
-    phase.add_parameter("delta_theta_lpo", val=estimate.parameters.get("delta_theta_lpo",
-                                                                       np.deg2rad(1.5)),
-                        units="rad", opt=True, lower=np.deg2rad(0.1), upper=np.deg2rad(8.0),
-                        ref=np.deg2rad(2.0), static_target=True, targets=["delta_theta_lpo"])
+    _add_delta_theta_lpo(phase, estimate)
     return phase
 
 
