@@ -289,3 +289,32 @@ def test_shooting_writes_no_cases_sql_and_says_so(tmp_path, capsys):
     assert list(s["phases"]) == ["liftoff", "pitch_over", "decay", "gravity_turn",
                                  "bilinear_tangent"]
     assert s["burn_time_s"] == pytest.approx(s["propellant_mass_kg"] / 1990.0, rel=1e-9)
+
+
+@pytest.mark.parametrize("option, expected", [
+    ("bogus_option = 3", "solver.ipopt.bogus_option = 3: IPOPT rejects this option"),
+    ('tol_kind = "x"\nmu_init = "large"', "solver.ipopt.mu_init"),
+    ("max_iter = 10", "solver.ipopt.max_iter = 10: give it as solver.max_iter"),
+])
+def test_ipopt_options_are_checked_on_load(option, expected, tmp_path, capsys):
+    path = _variant(tmp_path, "ipopt", ('mu_strategy = "adaptive"',
+                                        f'mu_strategy = "adaptive"\n{option}'))
+    assert main(["check", str(path)]) == 2
+    assert expected in capsys.readouterr().err
+
+
+def test_output_directory_that_is_a_file_is_bad_input(tmp_path, capsys):
+    target = tmp_path / "a_file"
+    target.write_text("not a directory")
+    assert main(["solve", str(EXAMPLE), "--out", str(target)]) == 2
+    assert "exists and is not a directory" in capsys.readouterr().err
+    assert target.read_text() == "not a directory"
+
+
+def test_ipopt_options_of_a_config_merge_over_the_library_settings():
+    from launchtraj import ascent
+
+    prob, _, _ = ascent.build_problem(num_segments=2, driver_options={
+        "ipopt_options": {"acceptable_tol": 1e-4}})
+    opts = prob.driver.options["ipopt_options"]
+    assert opts == {"mu_strategy": "adaptive", "constr_viol_tol": 1e-8, "acceptable_tol": 1e-4}

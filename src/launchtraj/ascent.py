@@ -109,7 +109,8 @@ DESIGN_BOUNDS = {"liftoff_altitude": (150.0, 300.0),
                  "xi": (-1.0, 1.0), "delta_theta_btl": (np.deg2rad(-60.0), np.deg2rad(60.0)),
                  "pitch_final": (np.deg2rad(-50.0), np.deg2rad(60.0)),
                  "propellant_mass": (None, None), "liftoff_mass": (None, None)}
-"""Built-in bounds of the guidance design parameters (seed table 5) and of the propellant /
+"""Built-in bounds of the guidance design parameters (seed table 5, except the decay duration's
+upper bound, 80 s as in the seed's pseudospectral run, table 10) and of the propellant /
 lift-off mass (None: unbounded above, and the lift-off mass above half the final mass), in SI
 units and rad; ``AscentCase.design_bounds`` overrides them by name."""
 
@@ -610,7 +611,11 @@ def _driver_options(optimizer, print_level, driver_options):
         opts = {"maxiter": 500, "tol": 1e-6, "disp": print_level > 0}
     else:
         opts = {}  # make_driver raises on the name
-    opts.update(driver_options or {})
+    user = dict(driver_options or {})
+    for nested in ("ipopt_options", "opt_settings"):  # options of IPOPT itself: merged
+        if nested in user and nested in opts:
+            user[nested] = {**opts[nested], **user[nested]}
+    opts.update(user)
     return opts
 
 
@@ -739,6 +744,10 @@ CONVERGED_TOLERANCES = {"radius": 1.0, "speed": 1.0e-2, "flight_path_angle": 1.0
                         "mass": 1.0}
 """Final-state errors [m, m/s, rad, kg] within which a successful run counts as converged."""
 
+CONVERGED_CONSTRAINT_VIOLATION = 1.0e-6
+"""Largest driver-scaled constraint violation (defects, linkages, boundary constraints) of a
+run that counts as converged: IPOPT's 'solved to acceptable level' allows up to 1e-2."""
+
 
 def _design(prob, case):
     d = dict.fromkeys(DESIGN_KEYS, float("nan"))
@@ -809,7 +818,8 @@ def solve(case: AscentCase | None = None, transcription="radau",
 
     The same keys for every plan: ``plan``, ``guess`` (kind), ``guess_time``, ``success``
     (IPOPT status 0/1), ``converged`` (success and the final state within
-    ``CONVERGED_TOLERANCES`` of the target), ``ipopt_status``, ``ipopt_message``,
+    ``CONVERGED_TOLERANCES`` of the target and every constraint within
+    ``CONVERGED_CONSTRAINT_VIOLATION``), ``ipopt_status``, ``ipopt_message``,
     ``ipopt_iterations``, ``wall_time`` (run_driver), ``propellant_mass``, ``liftoff_mass``,
     ``burn_time``, ``final``, ``final_altitude``, ``final_errors``, ``design`` (``DESIGN_KEYS``),
     ``throttle_range`` (min, max over the nodes), ``max_dynamic_pressure``, ``num_nodes``,
@@ -849,10 +859,12 @@ def solve(case: AscentCase | None = None, transcription="radau",
         throttle_range = (1.0, 1.0)
     q = np.concatenate([prob.get_val(f"traj.{p}.timeseries.dynamic_pressure")[:, 0]
                         for p in names])
+    violation = constraint_violation(drv)
     out = {
         "plan": case.plan, "guess": prob.guess_info["kind"],
         "guess_time": prob.guess_info["time"],
-        "success": success, "converged": success and within,
+        "success": success,
+        "converged": success and within and violation <= CONVERGED_CONSTRAINT_VIOLATION,
         "ipopt_status": getattr(drv, "ipopt_status", None),
         "ipopt_message": getattr(drv, "ipopt_message", None),
         "ipopt_iterations": getattr(drv, "ipopt_iterations", None), "wall_time": wall,
@@ -867,7 +879,7 @@ def solve(case: AscentCase | None = None, transcription="radau",
         "phase_times": {p: (float(prob.get_val(f"traj.{p}.timeseries.time")[0, 0]),
                             float(prob.get_val(f"traj.{p}.timeseries.time")[-1, 0]))
                         for p in names},
-        "constraint_violation": constraint_violation(drv),
+        "constraint_violation": violation,
         "simulate": None, "prob": prob, "traj": traj, "case": case,
     }
     if simulate and success:

@@ -12,6 +12,7 @@ nothing is written and a previous run's results in DIR are removed), 3 internal 
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 import traceback
 import warnings
@@ -54,10 +55,24 @@ def cmd_check(args) -> int:
     return EXIT_OK
 
 
+def _unusable_output_directory(out: Path) -> str:
+    """Why ``out`` cannot be the output directory ('' if it can): a file, or unwritable."""
+    if out.exists() and not out.is_dir():
+        return "exists and is not a directory"
+    parent = next((p for p in (out, *out.parents) if p.exists()), None)
+    if parent is None or not parent.is_dir() or not os.access(parent, os.W_OK | os.X_OK):
+        return f"cannot create or write it (no write access to {parent})"
+    return ""
+
+
 def cmd_solve(args) -> int:
     from launchtraj import results
 
     if args.out is not None:
+        problem = _unusable_output_directory(Path(args.out))
+        if problem:
+            print(f"--out {args.out}: {problem}; nothing written", file=sys.stderr)
+            return EXIT_BAD_INPUT
         # Whatever happens next, no earlier summary may be left in DIR claiming success.
         results.clear_outputs(args.out)
     prepared, errors = _prepare(args.config)
@@ -66,6 +81,10 @@ def cmd_solve(args) -> int:
         print("nothing written: fix the config and run again", file=sys.stderr)
         return EXIT_BAD_INPUT
     out = Path(args.out) if args.out is not None else prepared.config.output.directory
+    problem = _unusable_output_directory(out)
+    if problem:
+        print(f"output directory {out}: {problem}; nothing written", file=sys.stderr)
+        return EXIT_BAD_INPUT
     results.clear_outputs(out)
     for w in prepared.config.warnings:
         print(f"warning: {w.message}", file=sys.stderr)

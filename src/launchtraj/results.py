@@ -22,6 +22,7 @@ previous run's summary claiming success.
 from __future__ import annotations
 
 import contextlib
+import inspect
 import json
 import math
 import os
@@ -256,6 +257,7 @@ def run_shooting(prepared, progress: bool, log, every: int = 10) -> Outcome:
     setup = prepared.shooting
     kw = dict(setup.kwargs)
     target = kw["target"]
+    catol = kw.get("catol", inspect.signature(optimize).parameters["catol"].default)
     count = [0]
 
     class LoggedConditions(FinalConditions):
@@ -306,9 +308,12 @@ def run_shooting(prepared, progress: bool, log, every: int = 10) -> Outcome:
                          "flight_path_angle_deg": math.degrees(fs["flight_path_angle"]
                                                                - target.flight_path_angle),
                          "mass_kg": fs["mass"] - vehicle.dry_mass},
+        # COBYLA accepts a violation of catol (a fraction of each tolerance): the band it
+        # actually meets is tolerance x (1 + catol)
         "final_condition_tolerances": {
-            "altitude_m": target.tol_radius, "speed_m_s": target.tol_speed,
-            "flight_path_angle_deg": math.degrees(target.tol_flight_path_angle)},
+            "altitude_m": target.tol_radius * (1.0 + catol),
+            "speed_m_s": target.tol_speed * (1.0 + catol),
+            "flight_path_angle_deg": math.degrees(target.tol_flight_path_angle) * (1.0 + catol)},
         "orbit": _orbit(final_orbit(hist, planet)),
         "max_dynamic_pressure_Pa": float(np.max(h["dynamic_pressure"])),
         "throttle_range": [1.0, 1.0],
@@ -396,8 +401,14 @@ def run(prepared, out_dir, *, record: bool | None = None, plots: bool | None = N
     summary = {**_base_summary(prepared), **outcome.summary}
     summary["total_wall_time_s"] = time.perf_counter() - t0
     summary["status"] = "converged" if summary["converged"] else "not converged"
-    if summary["converged"]:
-        summary["message"] = "converged: optimizer success and the final state on the target"
+    if summary["converged"] and prepared.method == "shooting":
+        tol = summary["final_condition_tolerances"]
+        summary["message"] = (f"converged: COBYLA success and the final state within "
+                              f"{tol['altitude_m']:g} m / {tol['speed_m_s']:g} m/s / "
+                              f"{tol['flight_path_angle_deg']:g} deg of the target")
+    elif summary["converged"]:
+        summary["message"] = ("converged: optimizer success, constraints satisfied and the "
+                              "final state on the target")
     else:
         summary["message"] = (f"NOT converged: {summary['optimizer']} reports "
                               f"{summary['optimizer_message']!r}; final errors "

@@ -33,6 +33,7 @@ from launchtraj.config.schema import MissionConfig
 from launchtraj.constants import EARTH, G0, SEA_LEVEL_PRESSURE
 from launchtraj.physics.aero_tables import DragCoefficientTable
 from launchtraj.physics.atmosphere import EXPONENTIAL_MODELS, GAMMA_SEED
+from launchtraj.solvers.ipopt_driver import rejected_ipopt_options
 
 DESIGN_NAMES = {
     # config key: (AscentCase.design key, factor from the file's unit to SI/rad)
@@ -351,10 +352,17 @@ def _settings(config: MissionConfig, issues: _Issues) -> SolverSettings:
         if not config.plan.vertical_liftoff:
             segments.pop("liftoff", None)
     # driver_options are the chosen driver's own constructor options (launchtraj.solvers)
+    for key in ("max_iter", "tol"):
+        if key in s.ipopt_options:
+            issues.add(f"solver.ipopt.{key}", f"give it as solver.{key} (one value for every "
+                       "optimizer)", s.ipopt_options[key])
     if s.optimizer == "ipopt":
         driver = {"max_iter": s.max_iter, "tol": s.tol}
-        if s.ipopt_options:  # replace the library's IPOPT defaults, as the file lists them
+        if s.ipopt_options:  # merged over the library's IPOPT settings (ascent.solve)
             driver["ipopt_options"] = dict(s.ipopt_options)
+            for key, val in rejected_ipopt_options(s.ipopt_options).items():
+                issues.add(f"solver.ipopt.{key}", "IPOPT rejects this option (unknown name "
+                           "or wrong type; IPOPT's own message is printed above)", val)
     elif s.optimizer == "slsqp":
         driver = {"maxiter": s.max_iter, "tol": s.tol}
     else:  # pyoptsparse-ipopt: the IPOPT options go to opt_settings

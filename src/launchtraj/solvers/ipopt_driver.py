@@ -374,12 +374,7 @@ class IpoptDriver(Driver):
         opts["tol"] = float(self.options["tol"])
         opts.update(self.options["ipopt_options"])
         for key, val in opts.items():
-            if isinstance(val, (bool, np.bool_)):
-                val = "yes" if val else "no"
-            elif isinstance(val, np.integer):
-                val = int(val)
-            elif isinstance(val, np.floating):
-                val = float(val)
+            val = _ipopt_value(val)
             try:
                 nlp.add_option(key, val)
             except TypeError as err:
@@ -453,3 +448,40 @@ def _bound(val, size, default):
     if val is None:
         return np.full(size, default)
     return np.broadcast_to(np.asarray(val, dtype=float).ravel(), (size,)).copy()
+
+
+def _ipopt_value(val):
+    """An option value as IPOPT takes it: 'yes'/'no' for booleans, plain int/float."""
+    if isinstance(val, (bool, np.bool_)):
+        return "yes" if val else "no"
+    if isinstance(val, np.integer):
+        return int(val)
+    if isinstance(val, np.floating):
+        return float(val)
+    return val
+
+
+class _OptionProbe:
+    """The smallest NLP cyipopt accepts: only used to ask IPOPT whether options are valid."""
+
+    def objective(self, x):
+        return 0.0
+
+    def gradient(self, x):
+        return np.zeros(1)
+
+
+def rejected_ipopt_options(options: dict) -> dict:
+    """Options IPOPT itself rejects (unknown name, wrong type), as {name: value}.
+
+    Asked of IPOPT before a solve, so a mission file's ``[solver.ipopt]`` is checked on load
+    rather than after the problem is built (IPOPT prints its own explanation of each).
+    """
+    nlp = cyipopt.Problem(n=1, m=0, problem_obj=_OptionProbe(), lb=[0.0], ub=[1.0])
+    rejected = {}
+    for key, val in options.items():
+        try:
+            nlp.add_option(key, _ipopt_value(val))
+        except TypeError:
+            rejected[key] = val
+    return rejected
