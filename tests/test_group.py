@@ -121,3 +121,29 @@ def test_outputs_comp_partials():
     data = prob.check_partials(method="cs", out_stream=None)
     for key, d in data[comp.pathname].items():
         np.testing.assert_allclose(d["J_fwd"], d["J_fd"], rtol=1e-12, atol=1e-14, err_msg=key)
+
+
+@pytest.mark.parametrize("transcription", ["radau", "gauss-lobatto"])
+def test_totals_with_an_assembled_direct_solver(transcription):
+    """A user's DirectSolver (assembled jacobian) around the group gives the same totals as FD
+    (the final-state outputs are taken by positive src_indices: a negative one loses the chain
+    rule there in OpenMDAO 3.45)."""
+    tiny = {"liftoff": 2, "pitch_over": 2, "decay": 2, "gravity_turn": 2, "bilinear_tangent": 3}
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        prob, _, _ = ascent.build_problem(num_segments=tiny, transcription=transcription)
+        prob.model.linear_solver = om.DirectSolver(assemble_jac=True)
+        prob.setup(mode="fwd")
+        ascent.set_group_guess(prob, prob.model, "shooting")
+        prob.run_model()
+        n = prob.get_val("traj.bilinear_tangent.timeseries.mass").size
+        assert prob.get_val("final_mass_margin")[0] == pytest.approx(
+            prob.get_val("traj.bilinear_tangent.timeseries.mass")[n - 1, 0] - 35.0e3)
+        data = prob.check_totals(method="fd", form="central", step=1e-6, step_calc="rel_avg",
+                                 out_stream=None, compact_print=True, driver_scaling=False)
+    worst = 0.0
+    for d in data.values():
+        ref = np.abs(d["J_fd"]).max()
+        if ref > 0:
+            worst = max(worst, float(np.abs(d["J_fwd"] - d["J_fd"]).max() / ref))
+    assert worst < 1e-4  # measured 2.6e-7 (Radau): the central-difference truncation error

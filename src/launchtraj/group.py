@@ -188,10 +188,13 @@ class AscentTrajectoryGroup(om.Group):
         first, last = f"traj.{names[0]}.timeseries", f"traj.{names[-1]}.timeseries"
         self.connect(f"{first}.mass", "outputs.initial_mass", src_indices=[0],
                      flat_src_indices=True)
+        # The last timeseries row by its positive index: OpenMDAO 3.45 drops the chain rule
+        # through a negative src_index when a DirectSolver assembles the jacobian.
+        end = _timeseries_length(traj, names[-1]) - 1
         for src, tgt in (("radius", "final_radius"), ("speed", "final_speed_in"),
                          ("flight_path_angle", "final_flight_path_angle_in"),
                          ("mass", "final_mass")):
-            self.connect(f"{last}.{src}", f"outputs.{tgt}", src_indices=[-1],
+            self.connect(f"{last}.{src}", f"outputs.{tgt}", src_indices=[end],
                          flat_src_indices=True)
         for i, name in enumerate(names[:num_q]):
             self.connect(f"traj.{name}.timeseries.dynamic_pressure", f"outputs.q_{i}")
@@ -201,3 +204,10 @@ class AscentTrajectoryGroup(om.Group):
         self.add_constraint("final_mass_margin", equals=0.0, ref=1.0e3)
         if self.options["objective"]:
             self.add_objective("liftoff_mass", ref=1.0e5)
+
+
+def _timeseries_length(traj, phase_name: str) -> int:
+    """Rows of a phase's timeseries: the nodes of its transcription grid (known before setup)."""
+    transcription = traj._phases[phase_name].options["transcription"]
+    transcription.init_grid()
+    return int(transcription.grid_data.num_nodes)
