@@ -22,7 +22,7 @@ solved with every phase's segment count of ``COARSE_SEGMENTS`` multiplied by 1, 
   the number of linear solves per total derivative (colors);
   ``model x evals + totals x (iterations + 1)`` estimates the share of the wall time spent in
   OpenMDAO's model and derivative evaluations (``per_iter_om`` per iteration), the rest is
-  IPOPT (MUMPS, L-BFGS), the recorder's set-up that ``dm.run_problem`` adds, and driver
+  IPOPT (MUMPS, L-BFGS) and driver
   overhead.
 
 The log-log slope of the time per iteration against nodes is fitted by least squares over all

@@ -6,7 +6,7 @@ their automatic initial guess (no hand tuning), for Radau and Gauss-Lobatto, on 
 
 - build [s]: wall time of ``build_problem`` (problem, driver, setup, initial guess, which is
   a shooting propagation of the seed design when that is the default);
-- solve [s]: ``solve()['wall_time']`` (``dm.run_problem``: IPOPT including the dynamic total
+- solve [s]: ``solve()["wall_time"]`` (the driver run: IPOPT including the dynamic total
   coloring); total [s]: wall time of the whole ``solve()`` call (build + solve + simulate);
 - IPOPT iterations, status, propellant mass, nodes (rows of the phases' timeseries), the kind
   of initial guess ``solve()`` used, and the simulate mismatch: largest relative difference of
