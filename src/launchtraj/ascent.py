@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import os
 import time as _time
+import warnings
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 
@@ -686,6 +687,12 @@ def build_problem(case: AscentCase | None = None, transcription="radau",
     # at 400 nodes that took 5.7 s of an 8.1 s P1 solve, for 14 colors either way.
     prob.setup(mode="fwd")
     prob.guess_info = set_group_guess(prob, model, guess)
+    with warnings.catch_warnings():
+        # OpenMDAO counts design variables against responses to judge the mode, not colors:
+        # the forward choice above is deliberate (the colored solve count is what matters).
+        warnings.filterwarnings("ignore", message="Inefficient choice of derivative mode",
+                                category=om.DerivativesWarning)
+        prob.final_setup()
     return prob, model.traj, case
 
 
