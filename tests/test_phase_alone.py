@@ -11,27 +11,20 @@ import numpy as np
 import openmdao.api as om
 import pytest
 
+from launchtraj import ascent
 from launchtraj.constants import EARTH
 from launchtraj.phases import (
+    GUIDANCE_PHASE_BUILDERS,
     STATES_2D,
     STATES_VERTICAL,
     PhaseEstimate,
-    bilinear_tangent_phase,
-    exponential_decay_phase,
-    gravity_turn_phase,
-    linear_pitch_over_phase,
     set_phase_guess,
-    vertical_liftoff_phase,
 )
 from launchtraj.shooting import SEED_TABLE7_OPTIMUM, propagate
 from launchtraj.solvers import IpoptDriver
 
-VEHICLE = {"isp": 400.0, "mass_flow_max": 1990.0, "nozzle_exit_area": 10.0,
-           "engine_count": 1.0, "reference_area": 37.5, "drag_coefficient_scale": 1.0,
-           "dry_mass": 35.0e3}
-BUILDERS = {"liftoff": vertical_liftoff_phase, "pitch_over": linear_pitch_over_phase,
-            "decay": exponential_decay_phase, "gravity_turn": gravity_turn_phase,
-            "bilinear_tangent": bilinear_tangent_phase}
+VEHICLE = ascent.SEED_SSTO_VEHICLE
+BUILDERS = GUIDANCE_PHASE_BUILDERS
 SHOOTING_NAMES = {"liftoff": "vertical_liftoff", "pitch_over": "linear_pitch_over",
                   "decay": "exponential_decay", "gravity_turn": "gravity_turn",
                   "bilinear_tangent": "bilinear_tangent"}

@@ -19,15 +19,11 @@ from launchtraj import ascent
 from launchtraj.constants import EARTH, G0
 from launchtraj.odes.vertical_rise import VerticalRiseODE
 from launchtraj.phases import (
+    GUIDANCE_PHASE_BUILDERS,
     STATES_2D,
     STATES_VERTICAL,
-    bilinear_tangent_phase,
-    exponential_decay_phase,
-    gravity_turn_phase,
-    linear_pitch_over_phase,
     make_transcription,
     set_phase_guess,
-    vertical_liftoff_phase,
 )
 
 CASE = ascent.AscentCase()
@@ -35,9 +31,7 @@ ESTIMATES = ascent.rough_estimate(CASE)
 VEHICLE = CASE.vehicle
 MDOT = VEHICLE["mass_flow_max"] * VEHICLE["engine_count"]
 
-BUILDERS = {"liftoff": vertical_liftoff_phase, "pitch_over": linear_pitch_over_phase,
-            "decay": exponential_decay_phase, "gravity_turn": gravity_turn_phase,
-            "bilinear_tangent": bilinear_tangent_phase}
+BUILDERS = GUIDANCE_PHASE_BUILDERS
 
 
 def test_make_transcription_names_and_instances():

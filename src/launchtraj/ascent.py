@@ -30,15 +30,7 @@ import openmdao.api as om
 
 from launchtraj.constants import EARTH, G0, Planet
 from launchtraj.odes.forces import ATMOSPHERES
-from launchtraj.phases import (
-    PhaseEstimate,
-    bilinear_tangent_phase,
-    exponential_decay_phase,
-    gravity_turn_phase,
-    linear_pitch_over_phase,
-    set_phase_guess,
-    vertical_liftoff_phase,
-)
+from launchtraj.phases import GUIDANCE_PHASE_BUILDERS, PhaseEstimate, set_phase_guess
 from launchtraj.phases.common import (
     STATE_UNITS,
     STATES_2D,
@@ -414,7 +406,7 @@ def build_trajectory(case: AscentCase, estimates: dict, transcription="radau",
                                        throttle=plan == "free_pitch_throttle",
                                        throttle_min=case.throttle_min, **common)
         else:
-            phase = _GUIDANCE_BUILDERS[name](estimates[name], case.vehicle,
+            phase = GUIDANCE_PHASE_BUILDERS[name](estimates[name], case.vehicle,
                                              num_segments=segs[name], segment_ends=ends,
                                              **common)
         phases[name] = traj.add_phase(name, phase)
@@ -458,10 +450,6 @@ def _with_overrides(case, atmosphere=None, drag_table=None):
                if v is not None}
     return replace(case, **changes) if changes else case
 
-
-_GUIDANCE_BUILDERS = {"liftoff": vertical_liftoff_phase, "pitch_over": linear_pitch_over_phase,
-                      "decay": exponential_decay_phase, "gravity_turn": gravity_turn_phase,
-                      "bilinear_tangent": bilinear_tangent_phase}
 
 
 def _param_kwargs(case, name, ref):

@@ -171,3 +171,11 @@ def bilinear_tangent_phase(estimate: PhaseEstimate, vehicle: dict, transcription
                         units="rad", opt=True, lower=np.deg2rad(-50.0), upper=np.deg2rad(60.0),
                         static_target=True, targets=["pitch_final"])
     return phase
+
+
+GUIDANCE_PHASE_BUILDERS = {"liftoff": vertical_liftoff_phase,
+                           "pitch_over": linear_pitch_over_phase,
+                           "decay": exponential_decay_phase,
+                           "gravity_turn": gravity_turn_phase,
+                           "bilinear_tangent": bilinear_tangent_phase}
+"""Phase name -> builder, in the seed's flight order (section 6.1)."""
