@@ -60,3 +60,20 @@ def assert_partials(case: PartialsCase, rtol: float = 1e-8) -> dict:
 def seeded(rng: np.random.Generator, low, high, shape):
     """Uniform random values in [low, high): reproducible, non-trivial inputs."""
     return rng.uniform(low, high, size=shape)
+
+
+def worst_relative_error(data: dict) -> float:
+    """Largest |analytic - reference| / max|reference| over the blocks of a ``check_totals``
+    result, or of a ``check_partials`` result (one dict of blocks per component); blocks whose
+    reference is zero everywhere are skipped. The analytic jacobian is ``J_fwd`` or, for a
+    problem in reverse mode, ``J_rev``."""
+    blocks = data.values()
+    if blocks and all(isinstance(k, str) for k in data):  # check_partials: component -> blocks
+        blocks = [d for comp in data.values() for d in comp.values()]
+    worst = 0.0
+    for d in blocks:
+        ref = np.abs(d["J_fd"]).max()
+        if ref > 0:
+            analytic = d["J_fwd"] if "J_fwd" in d else d["J_rev"]
+            worst = max(worst, float(np.abs(analytic - d["J_fd"]).max() / ref))
+    return worst

@@ -16,6 +16,7 @@ import warnings
 import numpy as np
 import openmdao.api as om
 import pytest
+from partials import worst_relative_error
 
 from launchtraj import ascent
 from launchtraj.group import AscentOutputsComp, AscentTrajectoryGroup
@@ -141,9 +142,4 @@ def test_totals_with_an_assembled_direct_solver(transcription):
             prob.get_val("traj.bilinear_tangent.timeseries.mass")[n - 1, 0] - 35.0e3)
         data = prob.check_totals(method="fd", form="central", step=1e-6, step_calc="rel_avg",
                                  out_stream=None, compact_print=True, driver_scaling=False)
-    worst = 0.0
-    for d in data.values():
-        ref = np.abs(d["J_fd"]).max()
-        if ref > 0:
-            worst = max(worst, float(np.abs(d["J_fwd"] - d["J_fd"]).max() / ref))
-    assert worst < 1e-4  # measured 2.6e-7 (Radau): the central-difference truncation error
+    assert worst_relative_error(data) < 1e-4  # measured 2.6e-7 (Radau): the central-difference truncation error

@@ -14,6 +14,7 @@ import dymos as dm
 import numpy as np
 import openmdao.api as om
 import pytest
+from partials import worst_relative_error
 
 from launchtraj import ascent
 from launchtraj.constants import EARTH, G0
@@ -68,13 +69,7 @@ def test_vertical_rise_ode_partials_and_pad_acceleration():
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", om.DerivativesWarning)
         data = prob.check_partials(method="cs", out_stream=None, compact_print=True)
-    worst = 0.0
-    for comp in data.values():
-        for d in comp.values():
-            ref = np.abs(d["J_fd"]).max()
-            if ref > 0:
-                worst = max(worst, float(np.abs(d["J_fwd"] - d["J_fd"]).max() / ref))
-    assert worst < 1e-9
+    assert worst_relative_error(data) < 1e-9
 
 
 def _single_phase(name, transcription):
@@ -276,11 +271,5 @@ def test_total_derivatives_match_finite_differences():
         prob.run_model()
         data = prob.check_totals(method="fd", form="central", step=1e-6, step_calc="rel_avg",
                                  out_stream=None, compact_print=True, driver_scaling=False)
-    worst = 0.0
-    for d in data.values():
-        ref = np.abs(d["J_fd"]).max()
-        if ref > 0:
-            analytic = d["J_fwd"] if "J_fwd" in d else d["J_rev"]  # the problem's mode
-            worst = max(worst, float(np.abs(analytic - d["J_fd"]).max() / ref))
     assert len(data) > 100
-    assert worst < 1e-4  # measured 2e-6: the central-difference truncation error
+    assert worst_relative_error(data) < 1e-4  # measured 2e-6: the central-difference truncation error
