@@ -17,6 +17,8 @@ import statistics
 import time
 from pathlib import Path
 
+import common  # noqa: F401  (OpenMDAO's <problem>_out folders go to a temporary directory)
+
 from launchtraj import ascent
 
 HERE = Path(__file__).parent

@@ -40,34 +40,17 @@ Run::
 from __future__ import annotations
 
 import argparse
-import contextlib
 import cProfile
 import inspect
 import io
 import json
-import os
 import pstats
 import statistics
 import sys
-import tempfile
 import time
-import warnings
 
 import numpy as np
-
-# OpenMDAO creates a '<problem>_out' folder per Problem (also simulate's) in its work directory.
-os.environ.setdefault("OPENMDAO_WORKDIR", tempfile.mkdtemp(prefix="launchtraj_bench_"))
-
-REPEAT_LIMIT = 20.0
-"""A size whose first solve takes at least this long [s] is not repeated."""
-
-
-def _quiet():
-    stack = contextlib.ExitStack()
-    stack.enter_context(contextlib.redirect_stdout(io.StringIO()))
-    stack.enter_context(warnings.catch_warnings())
-    warnings.simplefilter("ignore")
-    return stack
+from common import REPEAT_LIMIT, quiet
 
 
 def _time(fn, repeats=11):
@@ -134,7 +117,7 @@ def one_size(scale: int, transcription: str, repeats: int) -> dict:
 
     runs = []
     for i in range(repeats):
-        with _quiet():
+        with quiet():
             t0 = time.perf_counter()
             res = solve(transcription=transcription, num_segments=segments(scale),
                         simulate=False, **_plan_kwargs(solve))
@@ -152,7 +135,7 @@ def one_size(scale: int, transcription: str, repeats: int) -> dict:
 
     prob, traj = res["prob"], res["traj"]
     drv = prob.driver
-    with _quiet():
+    with quiet():
         t_model = _time(prob.run_model)
         t_totals = _time(_totals_fn(prob))
     n_dv = int(sum(np.size(v) for v in drv.get_design_var_values().values()))
@@ -224,7 +207,7 @@ def profile(scale: int, transcription: str, top: int = 15) -> str:
     from launchtraj.ascent import solve
 
     pr = cProfile.Profile()
-    with _quiet():
+    with quiet():
         pr.enable()
         solve(transcription=transcription, num_segments=segments(scale), simulate=False,
               **_plan_kwargs(solve))

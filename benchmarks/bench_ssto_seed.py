@@ -29,31 +29,13 @@ Run from any directory (OpenMDAO's '*_out' folders go to a temporary OPENMDAO_WO
 from __future__ import annotations
 
 import argparse
-import contextlib
 import inspect
-import io
 import json
-import os
 import statistics
 import sys
-import tempfile
 import time
-import warnings
 
-# OpenMDAO creates a '<problem>_out' folder per Problem (also simulate's) in its work directory.
-os.environ.setdefault("OPENMDAO_WORKDIR", tempfile.mkdtemp(prefix="launchtraj_bench_"))
-
-REPEAT_LIMIT = 20.0
-"""A configuration whose first run takes at least this long [s] is not repeated."""
-
-
-def _quiet():
-    """Silence OpenMDAO's/Dymos' prints (coloring report, simulate banners) and warnings."""
-    stack = contextlib.ExitStack()
-    stack.enter_context(contextlib.redirect_stdout(io.StringIO()))
-    stack.enter_context(warnings.catch_warnings())
-    warnings.simplefilter("ignore")
-    return stack
+from common import REPEAT_LIMIT, quiet
 
 
 def repeat(fn, repeats: int, limit: float = REPEAT_LIMIT):
@@ -86,14 +68,14 @@ def bench_collocation(transcription: str, grid: str, repeats: int) -> dict:
     segs = None if grid == "default" else ascent.SEED_SEGMENTS
 
     def build():
-        with _quiet():
+        with quiet():
             return ascent.build_problem(transcription=transcription, num_segments=segs,
                                         **_plan_kwargs(ascent.build_problem))
 
     build_times, _ = repeat(build, repeats)
 
     def run():
-        with _quiet():
+        with quiet():
             return ascent.solve(transcription=transcription, num_segments=segs, simulate=True,
                                 **_plan_kwargs(ascent.solve))
 
