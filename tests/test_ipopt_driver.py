@@ -38,7 +38,8 @@ def _paraboloid_problem(driver):
     return prob
 
 
-def test_paraboloid_constrained_matches_scipy_reference():
+@pytest.mark.parametrize("totals", ["auto", "openmdao"])
+def test_paraboloid_constrained_matches_scipy_reference(totals):
     ref = minimize(lambda v: _paraboloid(*v), x0=[3.0, -4.0], method="SLSQP",
                    bounds=[(-50, 50), (-50, 50)],
                    constraints=[{"type": "ineq", "fun": lambda v: v[0] + v[1]},
@@ -46,7 +47,7 @@ def test_paraboloid_constrained_matches_scipy_reference():
                    options={"ftol": 1e-12})
     assert ref.success
 
-    prob = _paraboloid_problem(IpoptDriver())
+    prob = _paraboloid_problem(IpoptDriver(totals=totals))
     result = prob.run_driver()
 
     assert result.success
@@ -57,15 +58,19 @@ def test_paraboloid_constrained_matches_scipy_reference():
     np.testing.assert_allclose(prob.get_val("f")[0], ref.fun, rtol=1e-8)
     # the active constraint x + y >= 0 is met at the solution
     assert abs(prob.get_val("g")[0]) < 1e-7
-    # no coloring declared: dense structure, 1 constraint row x 2 dvs, in triplet form
-    assert prob.driver.jac_sparsity_source == "dense"
+    # OpenMDAO's totals, no coloring declared: dense structure, 1 constraint row x 2 dvs, in
+    # triplet form; feed-forward: the declared structure (ExecComp g = x + y: both entries)
+    assert prob.driver.jac_sparsity_source == ("dense" if totals == "openmdao"
+                                               else "feedforward")
+    assert prob.driver.totals_method == ("openmdao" if totals == "openmdao" else "feedforward")
     assert prob.driver.jac_nnz == 2
     assert prob.driver.ipopt_iterations > 0
 
 
-def test_function_evaluations_are_cached():
+@pytest.mark.parametrize("totals", ["auto", "openmdao"])
+def test_function_evaluations_are_cached(totals):
     """IPOPT calls f, g, grad f and jac g separately: one model run and one totals per point."""
-    prob = _paraboloid_problem(IpoptDriver())
+    prob = _paraboloid_problem(IpoptDriver(totals=totals))
     result = prob.run_driver()
     # model evaluations: initial run + one per distinct IPOPT point; the driver's iteration
     # counter counts exactly those runs
@@ -108,6 +113,9 @@ def test_sellar_mda_bounds_and_inequalities():
     prob = _sellar_problem(IpoptDriver())
     result = prob.run_driver()
     assert result.success, prob.driver.ipopt_message
+    # the y1 <-> y2 coupling is a cycle: OpenMDAO's totals (Newton/Gauss-Seidel solves)
+    assert prob.driver.totals_method == "openmdao"
+    assert "cycle" in prob.driver.totals_reason
     _assert_sellar_optimum(prob)
     # con1 (3.16 - y1 <= 0) is active, con2 (y2 - 24 <= 0) is not
     assert abs(prob.get_val("con1")[0]) < 1e-6
@@ -145,7 +153,8 @@ class _ProductComp(om.ExplicitComponent):
         partials["h", "x"] = [inputs["x"][1], inputs["x"][0]]
 
 
-def test_equality_and_linear_constraints_match_scipy_reference(monkeypatch):
+@pytest.mark.parametrize("totals", ["auto", "openmdao"])
+def test_equality_and_linear_constraints_match_scipy_reference(monkeypatch, totals):
     target = np.array([2.0, 0.5, 1.5])
 
     def f(v):
@@ -176,7 +185,7 @@ def test_equality_and_linear_constraints_match_scipy_reference(monkeypatch):
     model.add_objective("f")
     model.add_constraint("h", equals=1.5)
     model.add_constraint("s", upper=2.0, linear=True)
-    prob.driver = IpoptDriver()
+    prob.driver = IpoptDriver(totals=totals)
     prob.setup()
 
     calls = []
@@ -193,15 +202,24 @@ def test_equality_and_linear_constraints_match_scipy_reference(monkeypatch):
     np.testing.assert_allclose(prob.get_val("x"), ref.x, atol=1e-6)
     np.testing.assert_allclose(prob.get_val("f")[0], ref.fun, rtol=1e-7)
     np.testing.assert_allclose(prob.get_val("h")[0], 1.5, atol=1e-8)
-    # linear jacobian: computed once, never again; all nonlinear totals in one call per point
-    assert calls[0] == ("s",)
-    assert all(c == ("f", "h") for c in calls[1:])
-    assert len(calls) > 2
-    # jacobian rows: h (no coloring declared: dense, 3 entries), then the linear s (the
-    # nonzeros of its once-computed jacobian, 3 entries)
-    assert prob.driver.jac_sparsity_source == "dense"
-    np.testing.assert_array_equal(prob.driver.jac_rows, [0, 0, 0, 1, 1, 1])
-    np.testing.assert_array_equal(prob.driver.jac_cols, [0, 1, 2, 0, 1, 2])
+    if totals == "openmdao":
+        # linear jacobian: computed once, never again; all nonlinear totals in one call per
+        # point
+        assert calls[0] == ("s",)
+        assert all(c == ("f", "h") for c in calls[1:])
+        assert len(calls) > 2
+        # jacobian rows: h (no coloring declared: dense, 3 entries), then the linear s (the
+        # nonzeros of its once-computed jacobian, 3 entries)
+        assert prob.driver.jac_sparsity_source == "dense"
+        np.testing.assert_array_equal(prob.driver.jac_rows, [0, 0, 0, 1, 1, 1])
+        np.testing.assert_array_equal(prob.driver.jac_cols, [0, 1, 2, 0, 1, 2])
+    else:
+        # feed-forward: no OpenMDAO totals at all; h's declared entries (x0, x1), then s's
+        # (ExecComp declares all three)
+        assert calls == []
+        assert prob.driver.jac_sparsity_source == "feedforward"
+        np.testing.assert_array_equal(prob.driver.jac_rows, [0, 0, 1, 1, 1])
+        np.testing.assert_array_equal(prob.driver.jac_cols, [0, 1, 0, 1, 2])
 
 
 class _ChainComp(om.ExplicitComponent):
@@ -222,8 +240,9 @@ class _ChainComp(om.ExplicitComponent):
         outputs["d"] = inputs["x"][:-1] + inputs["x"][1:]
 
 
-@pytest.mark.parametrize("min_improve_pct", [5.0, 101.0])
-def test_coloring_gives_ipopt_the_true_sparsity(min_improve_pct):
+@pytest.mark.parametrize("min_improve_pct,totals", [(5.0, "openmdao"), (101.0, "openmdao"),
+                                                    (5.0, "auto")])
+def test_coloring_gives_ipopt_the_true_sparsity(min_improve_pct, totals):
     """With 101 % the coloring is computed, then deactivated: its sparsity is still used."""
     n = 50
     w = np.linspace(1.0, 3.0, n)
@@ -241,13 +260,14 @@ def test_coloring_gives_ipopt_the_true_sparsity(min_improve_pct):
     model.add_constraint("c", upper=w ** 2)           # -w <= x <= w
     model.add_constraint("d", lower=-100.0)           # inactive, but its 2(n-1) entries count
     model.add_constraint("s", upper=100.0, linear=True)  # inactive linear row, 2 entries
-    prob.driver = IpoptDriver()
+    prob.driver = IpoptDriver(totals=totals)
     prob.driver.declare_coloring(min_improve_pct=min_improve_pct)
     prob.setup()
     result = prob.run_driver()
 
     assert result.success, prob.driver.ipopt_message
-    assert (prob.driver._coloring_info.coloring is None) == (min_improve_pct > 100.0)
+    if totals == "openmdao":
+        assert (prob.driver._coloring_info.coloring is None) == (min_improve_pct > 100.0)
     np.testing.assert_allclose(prob.get_val("x"), -w, rtol=1e-6)
     np.testing.assert_allclose(prob.get_val("f")[0], -w.sum(), rtol=1e-7)
 
@@ -260,9 +280,17 @@ def test_coloring_gives_ipopt_the_true_sparsity(min_improve_pct):
     assert true_r.size == n + 2 * (n - 1) + 2 == 150
 
     drv = prob.driver
-    assert drv.jac_sparsity_source == "coloring"
-    assert drv.jac_nnz == true_r.size          # not the dense 2n * n = 5000
-    assert set(zip(drv.jac_rows, drv.jac_cols)) == set(zip(true_r, true_c))
+    if totals == "openmdao":
+        # the nonzeros OpenMDAO found with random partials
+        assert drv.jac_sparsity_source == "coloring"
+        assert drv.jac_nnz == true_r.size          # not the dense 2n * n = 5000
+        assert set(zip(drv.jac_rows, drv.jac_cols)) == set(zip(true_r, true_c))
+    else:
+        # the declared structure: c (diagonal), d (chain), and s, whose ExecComp declares all
+        # n entries of its row (two of them are nonzero)
+        assert drv.jac_sparsity_source == "feedforward"
+        assert drv.jac_nnz == n + 2 * (n - 1) + n
+        assert set(zip(true_r, true_c)) <= set(zip(drv.jac_rows, drv.jac_cols))
 
 
 def test_recording_cases_readable_and_last_is_optimum(tmp_path):
@@ -335,12 +363,16 @@ def test_max_iter_is_failure_and_acceptable_option():
         np.testing.assert_allclose(prob.get_val("obj")[0], 3.18339395, rtol=1e-2)
 
 
-def test_brachistochrone_radau_with_coloring():
+@pytest.mark.parametrize("control_units,totals,method", [
+    ("deg", "auto", "openmdao"),       # deg -> rad at the ODE input: OpenMDAO's totals
+    ("rad", "auto", "feedforward"),
+    ("rad", "openmdao", "openmdao")])
+def test_brachistochrone_radau_with_coloring(control_units, totals, method):
     import dymos as dm
     from dymos.examples.brachistochrone import BrachistochroneODE
 
     prob = om.Problem(reports=False)
-    prob.driver = IpoptDriver(ipopt_options={"mu_strategy": "adaptive"})
+    prob.driver = IpoptDriver(ipopt_options={"mu_strategy": "adaptive"}, totals=totals)
     prob.driver.declare_coloring()
     traj = prob.model.add_subsystem("traj", dm.Trajectory())
     phase = traj.add_phase("phase0", dm.Phase(ode_class=BrachistochroneODE,
@@ -349,8 +381,9 @@ def test_brachistochrone_radau_with_coloring():
     phase.add_state("x", fix_initial=True, fix_final=True)
     phase.add_state("y", fix_initial=True, fix_final=True)
     phase.add_state("v", fix_initial=True, fix_final=False)
-    phase.add_control("theta", continuity=True, rate_continuity=True, units="deg",
-                      lower=0.01, upper=179.9)
+    to_unit = 1.0 if control_units == "deg" else np.pi / 180.0
+    phase.add_control("theta", continuity=True, rate_continuity=True, units=control_units,
+                      lower=0.01 * to_unit, upper=179.9 * to_unit)
     phase.add_parameter("g", units="m/s**2", val=9.80665, opt=False)
     phase.add_objective("time", loc="final", scaler=10)
     prob.model.linear_solver = om.DirectSolver()
@@ -359,7 +392,7 @@ def test_brachistochrone_radau_with_coloring():
     phase.set_state_val("x", [0, 10])
     phase.set_state_val("y", [10, 5])
     phase.set_state_val("v", [0, 9.9])
-    phase.set_control_val("theta", [5, 100.5])
+    phase.set_control_val("theta", np.array([5, 100.5]) * to_unit)
 
     result = prob.run_driver()
 
@@ -369,7 +402,8 @@ def test_brachistochrone_radau_with_coloring():
     np.testing.assert_allclose(prob.get_val("traj.phase0.timeseries.x")[-1, 0], 10.0, atol=1e-6)
     np.testing.assert_allclose(prob.get_val("traj.phase0.timeseries.y")[-1, 0], 5.0, atol=1e-6)
     drv = prob.driver
-    assert drv.jac_sparsity_source == "coloring"
+    assert drv.totals_method == method
+    assert drv.jac_sparsity_source == ("coloring" if method == "openmdao" else "feedforward")
     n = sum(m["size"] for m in drv._designvars.values())
     m = sum(m["size"] for m in drv._cons.values())
     assert drv.jac_nnz < 0.06 * n * m        # 682 of 108 x 119 with dymos 1.15.1

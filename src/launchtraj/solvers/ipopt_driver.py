@@ -22,11 +22,16 @@ is run once per new point and the total jacobian computed once per new point.
 
 from __future__ import annotations
 
+import time
+
 import numpy as np
 from openmdao.core.analysis_error import AnalysisError
-from openmdao.core.driver import Driver, RecordingDebugging
+from openmdao.core.driver import Driver, DriverResult, RecordingDebugging
 from openmdao.core.group import Group
+from openmdao.utils.coloring import _compute_coloring
 from openmdao.utils.om_warnings import DriverWarning, issue_warning
+
+from launchtraj.solvers.feedforward_totals import FeedForwardTotals, ineligibility
 
 try:
     import cyipopt
@@ -62,6 +67,10 @@ DEFAULT_IPOPT_OPTIONS = {
     # OpenMDAO provides no second derivatives.
     "hessian_approximation": "limited-memory",
     "linear_solver": "mumps",
+    # The low-rank quasi-Newton term as extra rows of the augmented system, factored with it,
+    # instead of Sherman-Morrison (2 x history extra back-solves per iteration): same
+    # iterations on the P1 benchmark, 0.1-0.2 s less of IPOPT's own time at 400 nodes.
+    "limited_memory_aug_solver": "extended",
     # Suppress the IPOPT banner.
     "sb": "yes",
 }
@@ -170,6 +179,11 @@ class IpoptDriver(Driver):
         self.jac_cols = np.zeros(0, dtype=int)
         self.jac_nnz = 0
         self.jac_sparsity_source = ""
+        self.totals_method = ""
+        self.totals_reason = ""
+        self.num_colors = 0
+        self.sparsity_time = self.coloring_time = 0.0
+        self._ff = None
         self._f_x = None
         self._f_val = None
         self._g_val = None
@@ -197,6 +211,10 @@ class IpoptDriver(Driver):
                                   "column (as in ScipyOptimizeDriver).")
         self.options.declare("singular_jac_tol", default=1e-16,
                              desc="Tolerance for the zero row/column check.")
+        self.options.declare("totals", default="auto", values=["auto", "openmdao"],
+                             desc="'auto': total derivatives from the declared partials when the "
+                                  "model is feed-forward and explicit (feedforward_totals), "
+                                  "else OpenMDAO's; 'openmdao': always OpenMDAO's.")
 
     def _get_name(self):
         return "IpoptDriver"
@@ -250,11 +268,11 @@ class IpoptDriver(Driver):
                 self._run_solve_nonlinear()
             self.iter_count += 1
 
-        prob.get_total_coloring(self._coloring_info, run_model=False)
-        coloring = self._coloring_info.coloring
-
-        # Design variables, in declaration order == order of the driver's design-var vector.
+        # Design variables and constraints in the order of IPOPT's x and g.
         self._dv_names = list(self._designvars)
+        self._nl_cons = [c for c, meta in self._cons.items() if not meta["linear"]]
+        self._lin_cons = [c for c, meta in self._cons.items() if meta["linear"]]
+
         dv_sizes = [self._designvars[n]["size"] for n in self._dv_names]
         dv_offsets = dict(zip(self._dv_names, np.cumsum([0] + dv_sizes[:-1])))
         n = int(sum(dv_sizes))
@@ -269,8 +287,6 @@ class IpoptDriver(Driver):
                              for name, size in zip(self._dv_names, dv_sizes)])
 
         # Constraint vector g = [nonlinear constraints..., linear constraints...].
-        self._nl_cons = [c for c, meta in self._cons.items() if not meta["linear"]]
-        self._lin_cons = [c for c, meta in self._cons.items() if meta["linear"]]
         con_order = self._nl_cons + self._lin_cons
         con_sizes = {c: self._cons[c]["size"] for c in con_order}
         con_offsets, off = {}, 0
@@ -291,6 +307,136 @@ class IpoptDriver(Driver):
                 cl[sl] = _bound(b.lower, con_sizes[c], -np.inf)
                 cu[sl] = _bound(b.upper, con_sizes[c], np.inf)
 
+        # Derivatives: from the declared partials when the model is feed-forward, else
+        # OpenMDAO's totals (with its total coloring when declared).
+        self._ff = self._setup_feedforward(prob, obj_name)
+        if self._ff is not None:
+            self.jac_rows, self.jac_cols = self._feedforward_structure()
+        else:
+            prob.get_total_coloring(self._coloring_info, run_model=False)
+            self.jac_rows, self.jac_cols = self._openmdao_structure(
+                self._coloring_info.coloring, n, con_offsets, dv_offsets)
+        self.jac_nnz = int(self.jac_rows.size)
+        if m > 0 and self.jac_nnz == 0:
+            raise RuntimeError(f"{self.msginfo}: no constraint depends on any design variable.")
+
+        nlp = cyipopt.Problem(n=n, m=m, problem_obj=_IpoptCallbacks(self), lb=lb, ub=ub,
+                              cl=cl, cu=cu)
+        self._add_ipopt_options(nlp)
+
+        # The model is at x0 after the initial run: seed the function cache with it.
+        self._f_x = x0.copy()
+        self._f_val, self._g_val = self._read_functions()
+
+        x_opt, info = nlp.solve(x0)
+
+        # Leave the model at IPOPT's returned point (it may differ from the last trial point).
+        if self._f_x is None or not np.array_equal(x_opt, self._f_x):
+            self._eval_functions(x_opt)
+
+        status = int(info["status"])
+        self.ipopt_info = info
+        self.ipopt_status = status
+        self.ipopt_status_name = IPOPT_STATUS_NAMES.get(status, f"Unknown_Status_{status}")
+        msg = info["status_msg"]
+        msg = msg.decode() if isinstance(msg, bytes) else str(msg)
+        self.ipopt_message = f"{self.ipopt_status_name}: {msg}"
+        ok = {0, 1} if self.options["acceptable_is_success"] else {0}
+        self.fail = status not in ok
+        if self.fail:
+            issue_warning(f"{self.msginfo}: IPOPT did not converge (status {status}, "
+                          f"{self.ipopt_message})", category=DriverWarning)
+        return self.fail
+
+    def _setup_feedforward(self, prob, obj_name):
+        """FeedForwardTotals with its column coloring, or None (``totals_reason`` says why)."""
+        self.totals_method = "openmdao"
+        self.totals_reason = ""
+        self.num_colors = 0
+        if self.options["totals"] == "openmdao":
+            self.totals_reason = "option totals='openmdao'"
+            return None
+        reason = ineligibility(prob)
+        if reason is None and self.recording_options["record_derivatives"]:
+            reason = "record_derivatives is on (recorded through OpenMDAO's totals)"
+        ff = None
+        if reason is None:
+            try:
+                ff = FeedForwardTotals(prob, self, [obj_name] + self._nl_cons + self._lin_cons,
+                                       self._dv_names)
+            except ValueError as err:
+                reason = str(err)
+        if reason is not None:
+            self.totals_reason = reason
+            return None
+        t0 = time.perf_counter()
+        self._ff_sparsity = ff.sparsity()
+        t1 = time.perf_counter()
+        # OpenMDAO's greedy column coloring of the (structural) total sparsity.
+        coloring = _compute_coloring(self._ff_sparsity, "fwd")
+        ff.set_colors(list(coloring.color_iter("fwd")))
+        self.num_colors = ff.num_colors
+        self.sparsity_time = t1 - t0
+        self.coloring_time = time.perf_counter() - t1
+        self.totals_method = "feedforward"
+        if self._coloring_info.show_summary:
+            print(f"{self.msginfo}: total jacobian {ff.shape[0]} x {ff.shape[1]}, "
+                  f"{self._ff_sparsity.nnz} nonzeros, {ff.num_colors} colors (feed-forward "
+                  f"partials; sparsity {self.sparsity_time:.3f} s, coloring "
+                  f"{self.coloring_time:.3f} s)")
+        return ff
+
+    @DriverResult.track_stats(kind="deriv")
+    def _feedforward_totals(self):
+        """Partials at the model's current point, then the total-jacobian values (IPOPT order)."""
+        self._ff.linearize()
+        return self._ff.values(self._ff_rows, self._ff_cols)
+
+    def _check_feedforward_jac(self, vals):
+        """Zero rows/columns of the first jacobian, reported as OpenMDAO's check does."""
+        tol = self.options["singular_jac_tol"]
+        nz = np.abs(vals) > tol
+        rows = np.zeros(self._ff.shape[0], dtype=bool)
+        cols = np.zeros(self._ff.shape[1], dtype=bool)
+        rows[self._ff_rows[nz]] = True
+        cols[self._ff_cols[nz]] = True
+        of = [next(iter(self._objs))] + self._nl_cons + self._lin_cons
+        msgs = []
+        if not rows.all():
+            sizes = [self._responses[c]["size"] for c in of]
+            msgs.append("The following constraints or objectives cannot be impacted by the "
+                        "design variables of the problem at the current design point: "
+                        + ", ".join(_names_at(np.nonzero(~rows)[0], of, sizes)))
+        if not cols.all():
+            sizes = [self._designvars[d]["size"] for d in self._dv_names]
+            msgs.append("The following design variables have no impact on the constraints or "
+                        "objective at the current design point: "
+                        + ", ".join(_names_at(np.nonzero(~cols)[0], self._dv_names, sizes)))
+        if msgs:
+            if self.options["singular_jac_behavior"] == "error":
+                raise RuntimeError("\n".join(msgs))
+            from openmdao.utils.om_warnings import DerivativesWarning
+            issue_warning("\n".join(msgs), category=DerivativesWarning)
+
+    def _feedforward_structure(self):
+        """IPOPT's constraint-jacobian structure from the feed-forward sparsity.
+
+        Row 0 of that sparsity is the objective (its entries are the gradient's nonzeros), rows
+        1... are g's rows, nonlinear then linear constraints.
+        """
+        sp = self._ff_sparsity
+        order = np.lexsort((sp.col, sp.row))
+        rows, cols = sp.row[order].astype(int), sp.col[order].astype(int)
+        obj = rows == 0
+        self._ff_rows = np.concatenate([rows[obj], rows[~obj]])
+        self._ff_cols = np.concatenate([cols[obj], cols[~obj]])
+        self._ff_nobj = int(obj.sum())
+        self.jac_sparsity_source = "feedforward"
+        return rows[~obj] - 1, cols[~obj]
+
+    def _openmdao_structure(self, coloring, n, con_offsets, dv_offsets):
+        """IPOPT's structure from OpenMDAO's total coloring (or dense); linear rows computed."""
+        model = self._problem().model
         # Linear constraints: one jacobian, reused; its structural zeros stay zero.
         if self._lin_cons:
             jlin = self._compute_totals(of=self._lin_cons, wrt=self._dv_names,
@@ -333,39 +479,8 @@ class IpoptDriver(Driver):
             self.jac_sparsity_source = "dense"
         self._nl_jac_rows = nl_r + 1  # rows in the total jacobian array (objective is row 0)
         self._nl_jac_cols = nl_c
-        self.jac_rows = np.concatenate([nl_r, lin_r]).astype(int)
-        self.jac_cols = np.concatenate([nl_c, lin_c]).astype(int)
-        self.jac_nnz = int(self.jac_rows.size)
-        if m > 0 and self.jac_nnz == 0:
-            raise RuntimeError(f"{self.msginfo}: no constraint depends on any design variable.")
-
-        nlp = cyipopt.Problem(n=n, m=m, problem_obj=_IpoptCallbacks(self), lb=lb, ub=ub,
-                              cl=cl, cu=cu)
-        self._add_ipopt_options(nlp)
-
-        # The model is at x0 after the initial run: seed the function cache with it.
-        self._f_x = x0.copy()
-        self._f_val, self._g_val = self._read_functions()
-
-        x_opt, info = nlp.solve(x0)
-
-        # Leave the model at IPOPT's returned point (it may differ from the last trial point).
-        if self._f_x is None or not np.array_equal(x_opt, self._f_x):
-            self._eval_functions(x_opt)
-
-        status = int(info["status"])
-        self.ipopt_info = info
-        self.ipopt_status = status
-        self.ipopt_status_name = IPOPT_STATUS_NAMES.get(status, f"Unknown_Status_{status}")
-        msg = info["status_msg"]
-        msg = msg.decode() if isinstance(msg, bytes) else str(msg)
-        self.ipopt_message = f"{self.ipopt_status_name}: {msg}"
-        ok = {0, 1} if self.options["acceptable_is_success"] else {0}
-        self.fail = status not in ok
-        if self.fail:
-            issue_warning(f"{self.msginfo}: IPOPT did not converge (status {status}, "
-                          f"{self.ipopt_message})", category=DriverWarning)
-        return self.fail
+        return (np.concatenate([nl_r, lin_r]).astype(int),
+                np.concatenate([nl_c, lin_c]).astype(int))
 
     def _add_ipopt_options(self, nlp):
         opts = dict(DEFAULT_IPOPT_OPTIONS)
@@ -423,6 +538,21 @@ class IpoptDriver(Driver):
         if self._d_x is not None and np.array_equal(x, self._d_x):
             return self._grad_val, self._jac_val
         model = self._problem().model
+        if self._ff is not None:
+            try:
+                vals = self._feedforward_totals()
+            except AnalysisError as err:
+                model._clear_iprint()
+                raise cyipopt.CyIpoptEvaluationError(str(err)) from err
+            if self._check_jac:
+                self._check_feedforward_jac(vals)
+                self._check_jac = False
+            nobj = self._ff_nobj
+            self._grad_val = np.zeros(len(x))
+            self._grad_val[self._ff_cols[:nobj]] = vals[:nobj]
+            self._jac_val = vals[nobj:]
+            self._d_x = np.array(x, dtype=float, copy=True)
+            return self._grad_val, self._jac_val
         try:
             jac = self._compute_totals(of=self._nl_of, wrt=self._dv_names,
                                        return_format=self._total_jac_format)
@@ -441,6 +571,13 @@ class IpoptDriver(Driver):
                                         self._lin_jac_vals])
         self._d_x = np.array(x, dtype=float, copy=True)
         return self._grad_val, self._jac_val
+
+
+def _names_at(index, names, sizes):
+    """``name[i]`` labels of flat positions ``index`` in a vector of the named blocks."""
+    ends = np.cumsum(sizes)
+    which = np.searchsorted(ends, index, side="right")
+    return [f"{names[w]}[{i - (ends[w] - sizes[w])}]" for w, i in zip(which, index)]
 
 
 def _bound(val, size, default):

@@ -1,0 +1,184 @@
+"""Tests of launchtraj.solvers.feedforward_totals against OpenMDAO's own total derivatives.
+
+The reference is OpenMDAO's general machinery on the same problem at the same point:
+``_get_total_jac_sparsity`` (one total jacobian with random partials) for the sparsity and the
+driver's ``_compute_totals`` (linear solves, driver scaling) for the values.
+"""
+
+from pathlib import Path
+
+import numpy as np
+import openmdao.api as om
+import pytest
+from openmdao.utils.coloring import _compute_coloring, _get_total_jac_sparsity
+from openmdao.utils.om_warnings import DerivativesWarning
+
+from launchtraj import ascent
+from launchtraj.config import load
+from launchtraj.config.to_case import to_ascent_case
+from launchtraj.solvers import IpoptDriver
+from launchtraj.solvers.feedforward_totals import FeedForwardTotals, ineligibility
+
+
+def _names(driver):
+    return [next(iter(driver._objs))] + list(driver._cons), list(driver._designvars)
+
+
+def _compare_with_openmdao(prob):
+    """Sparsity equal to OpenMDAO's, values equal to the driver's scaled totals."""
+    prob.run_model()
+    drv = prob.driver
+    of, wrt = _names(drv)
+    assert ineligibility(prob) is None
+    ff = FeedForwardTotals(prob, drv, of, wrt)
+    sp = ff.sparsity()
+    ref = drv._compute_totals(of=of, wrt=wrt, return_format="array")
+    ref_pattern, _ = _get_total_jac_sparsity(prob, num_full_jacs=1, of=of, wrt=wrt, driver=drv)
+    mine = np.zeros(sp.shape, dtype=bool)
+    mine[sp.row, sp.col] = True
+    np.testing.assert_array_equal(mine, ref_pattern.toarray())
+    coloring = _compute_coloring(sp, "fwd")
+    ff.set_colors(list(coloring.color_iter("fwd")))
+    ff.linearize()
+    vals = ff.values(sp.row, sp.col)
+    scale = np.abs(ref).max()
+    np.testing.assert_allclose(vals, ref[sp.row, sp.col], rtol=1e-12, atol=1e-14 * scale)
+    return sp, ff
+
+
+P1 = Path(__file__).resolve().parents[1] / "benchmarks" / "p1.toml"
+
+
+@pytest.mark.parametrize("kwargs", [
+    {"plan": "guidance"},                                   # five phases, linkages, rise ODE
+    {"plan": "guidance", "transcription": "gauss-lobatto"},
+    {"plan": "free_pitch_throttle"},
+    {"p1": True, "num_segments": {"ascent": 4}},            # in-flight start, free m0, indices
+], ids=["guidance-radau", "guidance-gl", "pitch-throttle", "p1"])
+def test_ascent_problems_match_openmdao(kwargs):
+    kwargs = dict(kwargs)
+    if kwargs.pop("p1", False):
+        kwargs["case"] = to_ascent_case(load(P1))
+    prob, _, _ = ascent.build_problem(**kwargs)
+    _, ff = _compare_with_openmdao(prob)
+    assert ff.num_colors <= 16  # 14-16 colors at every grid size: the coloring does the work
+
+
+def _small_problem():
+    """Scaled and indexed variables, a linear constraint, two inputs from one source."""
+    prob = om.Problem(reports=False)
+    model = prob.model
+    model.add_subsystem("ivc", om.IndepVarComp("x", np.array([0.5, 1.5, -0.7, 2.0])),
+                        promotes=["*"])
+    model.add_subsystem("prod", om.ExecComp("p = a * b", a=np.ones(4), b=np.ones(4),
+                                            p=np.ones(4), has_diag_partials=True))
+    model.connect("x", ["prod.a", "prod.b"])               # (p, x) from both inputs: summed
+    model.add_subsystem("f", om.ExecComp("f = sum(p**2) + y", p=np.ones(4)), promotes=["*"])
+    model.connect("prod.p", "p")
+    model.add_subsystem("lin", om.ExecComp("s = 3 * x[0] - x[3]", x=np.ones(4)),
+                        promotes=["*"])
+    model.add_design_var("x", indices=[0, 1, 3], ref=3.0, ref0=-1.0)
+    model.add_design_var("y", lower=-1.0, upper=1.0, scaler=7.0)
+    model.add_objective("f", ref=5.0)
+    model.add_constraint("prod.p", indices=[1, 3], upper=4.0, ref=2.0, ref0=1.0)
+    model.add_constraint("s", upper=1.0, linear=True, scaler=0.5)
+    prob.driver = IpoptDriver()
+    prob.setup()
+    prob.set_val("y", 0.3)
+    return prob
+
+
+def test_scaling_indices_linear_constraints_and_repeated_sources():
+    sp, ff = _compare_with_openmdao(_small_problem())
+    # rows: f, p[1], p[3], s; columns: x[0], x[1], x[3], y
+    assert ff.shape == (4, 4)
+    pattern = np.zeros(ff.shape, dtype=bool)
+    pattern[sp.row, sp.col] = True
+    np.testing.assert_array_equal(pattern, [[1, 1, 1, 1], [0, 1, 0, 0], [0, 0, 1, 0],
+                                            [1, 1, 1, 0]])
+
+
+def test_driver_solves_the_same_with_either_totals():
+    """The seed case, coarse grid: same iterations, same optimum to round-off."""
+    runs = {}
+    for totals in ("auto", "openmdao"):
+        prob, _, _ = ascent.build_problem(plan="guidance",
+                                          driver_options={"totals": totals})
+        prob.run_driver()
+        runs[totals] = (prob.driver.totals_method, prob.driver.ipopt_status,
+                        prob.driver.ipopt_iterations, float(prob.get_val("liftoff_mass")[0]))
+    assert runs["auto"][0] == "feedforward"
+    assert runs["openmdao"][0] == "openmdao"
+    assert runs["auto"][1] == runs["openmdao"][1] == 0
+    assert runs["auto"][2] == runs["openmdao"][2]
+    np.testing.assert_allclose(runs["auto"][3], runs["openmdao"][3], rtol=1e-9)
+
+
+class _Cubic(om.ImplicitComponent):
+    def setup(self):
+        self.add_input("a")
+        self.add_output("z", val=1.0)
+        self.declare_partials("z", ["a", "z"])
+
+    def apply_nonlinear(self, inputs, outputs, residuals):
+        residuals["z"] = outputs["z"] ** 3 - inputs["a"]
+
+    def linearize(self, inputs, outputs, partials):
+        partials["z", "z"] = 3.0 * outputs["z"] ** 2
+        partials["z", "a"] = -1.0
+
+
+def _problem_with(comp_factory, units=None):
+    prob = om.Problem(reports=False)
+    prob.model.add_subsystem("ivc", om.IndepVarComp("a", 2.0, units=units), promotes=["*"])
+    comp_factory(prob.model)
+    prob.model.add_design_var("a")
+    prob.model.add_objective("z")
+    prob.driver = IpoptDriver()
+    prob.setup()
+    prob.final_setup()
+    return prob
+
+
+@pytest.mark.parametrize("factory,units,reason", [
+    (lambda m: m.add_subsystem("c", _Cubic(), promotes=["*"]), None,
+     "'c' is not an explicit component"),
+    (lambda m: m.add_subsystem("c", om.ExecComp("z = a * 2", a={"units": "cm"}), promotes=["*"]),
+     "m", "'c.a' converts units from its source 'ivc.a'"),
+    (lambda m: m.add_subsystem("c", om.ExecComp("z = a * 2", z={"ref": 10.0}), promotes=["*"]),
+     None, "scaled variables"),
+], ids=["implicit", "units", "scaled"])
+def test_ineligible_models_say_why(factory, units, reason):
+    prob = _problem_with(factory, units)
+    assert reason in ineligibility(prob)
+
+
+def test_finite_difference_partials_are_ineligible():
+    class Fd(om.ExplicitComponent):
+        def setup(self):
+            self.add_input("a")
+            self.add_output("z")
+            self.declare_partials("z", "a", method="fd")
+
+        def compute(self, inputs, outputs):
+            outputs["z"] = inputs["a"] ** 2
+
+    prob = _problem_with(lambda m: m.add_subsystem("c", Fd(), promotes=["*"]))
+    assert "approximates its partials" in ineligibility(prob)
+
+
+def test_zero_jacobian_column_is_reported_like_openmdao():
+    prob = om.Problem(reports=False)
+    model = prob.model
+    model.add_subsystem("ivc", om.IndepVarComp("x", 1.0), promotes=["*"])
+    model.add_subsystem("ivc2", om.IndepVarComp("unused", 1.0), promotes=["*"])
+    model.add_subsystem("f", om.ExecComp("f = (x - 2)**2"), promotes=["*"])
+    model.add_design_var("x")
+    model.add_design_var("unused", lower=0.0, upper=2.0)
+    model.add_objective("f")
+    prob.driver = IpoptDriver()
+    prob.setup()
+    with pytest.warns(DerivativesWarning, match=r"no impact .* unused\[0\]"):
+        prob.run_driver()
+    assert prob.driver.totals_method == "feedforward"
+    np.testing.assert_allclose(prob.get_val("x")[0], 2.0, atol=1e-7)
