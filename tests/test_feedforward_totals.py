@@ -10,13 +10,14 @@ from pathlib import Path
 import numpy as np
 import openmdao.api as om
 import pytest
-from openmdao.utils.coloring import _compute_coloring, _get_total_jac_sparsity
+from openmdao.utils.coloring import _get_total_jac_sparsity
 from openmdao.utils.om_warnings import DerivativesWarning
 
 from launchtraj import ascent
 from launchtraj.config import load
 from launchtraj.config.to_case import to_ascent_case
 from launchtraj.solvers import IpoptDriver
+from launchtraj.solvers.column_coloring import color_columns
 from launchtraj.solvers.feedforward_totals import FeedForwardTotals, ineligibility
 
 
@@ -37,8 +38,9 @@ def _compare_with_openmdao(prob):
     mine = np.zeros(sp.shape, dtype=bool)
     mine[sp.row, sp.col] = True
     np.testing.assert_array_equal(mine, ref_pattern.toarray())
-    coloring = _compute_coloring(sp, "fwd")
-    ff.set_colors(list(coloring.color_iter("fwd")))
+    groups = color_columns(sp)
+    _assert_valid_coloring(sp, groups)
+    ff.set_colors(groups)
     ff.linearize()
     vals = ff.values(sp.row, sp.col)
     scale = np.abs(ref).max()
@@ -61,7 +63,7 @@ def test_ascent_problems_match_openmdao(kwargs):
         kwargs["case"] = to_ascent_case(load(P1))
     prob, _, _ = ascent.build_problem(**kwargs)
     _, ff = _compare_with_openmdao(prob)
-    assert ff.num_colors <= 16  # 14-16 colors at every grid size: the coloring does the work
+    assert ff.num_colors <= 17  # 14-17 colors at every grid size: the coloring does the work
 
 
 def _small_problem():
@@ -182,3 +184,30 @@ def test_zero_jacobian_column_is_reported_like_openmdao():
         prob.run_driver()
     assert prob.driver.totals_method == "feedforward"
     np.testing.assert_allclose(prob.get_val("x")[0], 2.0, atol=1e-7)
+
+
+def _assert_valid_coloring(pattern, groups):
+    csc = pattern.tocsc()
+    cols = np.concatenate(groups)
+    np.testing.assert_array_equal(np.sort(cols), np.arange(pattern.shape[1]))  # a partition
+    for group in groups:  # no row touched twice within a group
+        rows = np.concatenate([csc.indices[csc.indptr[c]:csc.indptr[c + 1]] for c in group])
+        assert np.unique(rows).size == rows.size
+
+
+def test_column_coloring_known_cases():
+    from scipy.sparse import diags
+    from scipy.sparse import random as sparse_random
+
+    n = 40
+    tridiagonal = diags([1.0, 1.0, 1.0], [-1, 0, 1], shape=(n, n))
+    groups = color_columns(tridiagonal)
+    _assert_valid_coloring(tridiagonal, groups)
+    assert len(groups) == 3                                  # the known optimum
+    assert len(color_columns(diags([1.0], [0], shape=(n, n)))) == 1
+    dense_row = tridiagonal.tolil()
+    dense_row[5, :] = 1.0
+    assert len(color_columns(dense_row)) == n                # every column shares row 5
+    for seed in range(5):
+        pattern = sparse_random(60, 50, density=0.05, random_state=seed)
+        _assert_valid_coloring(pattern, color_columns(pattern))

@@ -28,9 +28,9 @@ import numpy as np
 from openmdao.core.analysis_error import AnalysisError
 from openmdao.core.driver import Driver, DriverResult, RecordingDebugging
 from openmdao.core.group import Group
-from openmdao.utils.coloring import _compute_coloring
 from openmdao.utils.om_warnings import DriverWarning, issue_warning
 
+from launchtraj.solvers.column_coloring import color_columns
 from launchtraj.solvers.feedforward_totals import FeedForwardTotals, ineligibility
 
 try:
@@ -372,9 +372,7 @@ class IpoptDriver(Driver):
         t0 = time.perf_counter()
         self._ff_sparsity = ff.sparsity()
         t1 = time.perf_counter()
-        # OpenMDAO's greedy column coloring of the (structural) total sparsity.
-        coloring = _compute_coloring(self._ff_sparsity, "fwd")
-        ff.set_colors(list(coloring.color_iter("fwd")))
+        ff.set_colors(color_columns(self._ff_sparsity))
         self.num_colors = ff.num_colors
         self.sparsity_time = t1 - t0
         self.coloring_time = time.perf_counter() - t1
