@@ -182,7 +182,7 @@ class FeedForwardTotals:
             indptr = np.searchsorted(uniq // level_start[k], np.arange(nrow + 1))
             mat = csr_matrix((np.zeros(uniq.size), uniq % level_start[k], indptr),
                              shape=(nrow, level_start[k]))
-            readers = [(e[4], e[5], e[2].size) for e in lev]
+            readers = [(e[4], e[2].size) for e in lev]
             self._levels.append((k, mat, slot, readers))
         self._level_start = level_start
 
@@ -246,8 +246,14 @@ class FeedForwardTotals:
         self._seed_vals = 1.0 / self._col_scale[live]
 
     def linearize(self):
-        """Compute the partials of the model at its current point (after a model run)."""
-        self._problem.model.run_linearize(sub_do_ln=False)
+        """Compute the partials of the model at its current point (after a model run).
+
+        Only the components on a path from a design variable to a response, each through its
+        own ``_linearize`` (what ``Group._linearize`` calls): the groups add nothing to a
+        feed-forward model without scaling but their traversal.
+        """
+        for comp in self._comps:
+            comp._linearize()
 
     def values(self, rows, cols):
         """Driver-scaled total derivatives at the jacobian entries ``(rows, cols)``.
@@ -258,7 +264,7 @@ class FeedForwardTotals:
         y = np.zeros((self.size, self.num_colors))
         y[self._seed_rows, self._seed_cols] = self._seed_vals
         for k, mat, slot, readers in self._levels:
-            vals = np.concatenate([_read(meta, kind, n) for meta, kind, n in readers])
+            vals = np.concatenate([_read(meta, n) for meta, n in readers])
             mat.data[:] = np.bincount(slot, weights=vals, minlength=mat.nnz)
             lo = self._level_start[k]
             y[lo:lo + mat.shape[0]] = mat @ y[:lo]
@@ -267,8 +273,9 @@ class FeedForwardTotals:
         return out * self._row_scale[rows]
 
 
-def _read(meta, kind, n):
+def _read(meta, n):
+    """The ``n`` values of a sub-jacobian in pattern order (a dense one row by row)."""
     val = meta["val"]
-    if kind == "dense":
-        return np.asarray(val, dtype=float).ravel()
-    return np.broadcast_to(np.asarray(val, dtype=float).ravel(), (n,))
+    if isinstance(val, np.ndarray) and val.size == n:
+        return val.ravel()
+    return np.full(n, float(np.asarray(val).ravel()[0]))  # a scalar (e.g. a constant diagonal)
