@@ -13,13 +13,14 @@ solved with every phase's segment count of ``COARSE_SEGMENTS`` multiplied by 1, 
 - NLP size from the driver: design variables (size of the design-variable vector),
   constraints (total size of the constraint values), jacobian non-zeros ``jac_nnz``;
 - IPOPT iterations, model evaluations (``driver.iter_count``), solve wall time
-  (``solve()['wall_time']``), the time of the dynamic total coloring inside it (sparsity +
-  coloring, from the coloring's metadata), and the time per iteration
-  ``wall / iterations`` and ``(wall - coloring) / iterations``;
+  (``solve()['wall_time']``), the time of the total sparsity + coloring inside it (the
+  driver's ``sparsity_time + coloring_time`` with its feed-forward totals, else the OpenMDAO
+  coloring's metadata), and the time per iteration ``wall / iterations`` and
+  ``(wall - coloring) / iterations``;
 - at the optimum: one model evaluation (``prob.run_model()``) and one total-derivative
-  evaluation (the driver's own call: ``driver._compute_totals`` with its ordered nonlinear
-  responses and design variables, colored, as in every IPOPT iteration), medians of 11, and
-  the number of linear solves per total derivative (colors);
+  evaluation as the driver makes it in every IPOPT iteration (feed-forward: linearize + colored
+  chain rule; else ``driver._compute_totals`` with its ordered nonlinear responses and design
+  variables), medians of 11, and the number of colors (forward seeds) per total derivative;
   ``model x evals + totals x (iterations + 1)`` estimates the share of the wall time spent in
   OpenMDAO's model and derivative evaluations (``per_iter_om`` per iteration), the rest is
   IPOPT (MUMPS, L-BFGS) and driver
@@ -89,6 +90,9 @@ def node_counts(traj, transcription: str) -> dict:
 
 
 def _coloring_time(driver) -> float:
+    """Sparsity + coloring time inside the driver run (feed-forward or OpenMDAO's coloring)."""
+    if getattr(driver, "totals_method", "") == "feedforward":
+        return float(driver.sparsity_time + driver.coloring_time)
     try:
         meta = driver._coloring_info.coloring._meta
         return float(meta.get("sparsity_time", 0.0) + meta.get("coloring_time", 0.0))
@@ -97,7 +101,9 @@ def _coloring_time(driver) -> float:
 
 
 def _colors(driver) -> int:
-    """Linear solves per colored total derivative (forward + reverse colors)."""
+    """Forward seeds (or linear solves) per colored total derivative."""
+    if getattr(driver, "totals_method", "") == "feedforward":
+        return int(driver.num_colors)
     try:
         return int(driver._coloring_info.coloring.total_solves())
     except AttributeError:
@@ -105,7 +111,10 @@ def _colors(driver) -> int:
 
 
 def _totals_fn(prob):
+    """One total derivative as the driver computes it in every IPOPT iteration."""
     drv = prob.driver
+    if getattr(drv, "totals_method", "") == "feedforward":
+        return drv._feedforward_totals
     if hasattr(drv, "_nl_of") and hasattr(drv, "_dv_names"):
         return lambda: drv._compute_totals(of=drv._nl_of, wrt=drv._dv_names,
                                            return_format="array")
