@@ -6,6 +6,11 @@ and ``pyOptSparseDriver`` do with the driver API:
 
 * design variables, bounds, constraint bounds, objective and all derivatives are exchanged in
   driver-scaled space (``ref``/``ref0``/``scaler``/``adder``), so IPOPT sees the scaled problem;
+* when the model is feed-forward and explicit (``feedforward_totals.ineligibility`` is None, as
+  for every Dymos collocation model the library builds), the derivatives come from the declared
+  partials (``FeedForwardTotals``): structural sparsity, a greedy column coloring, one
+  linearization and one colored chain-rule product per point, all rows (objective, nonlinear
+  and linear constraints) together. Otherwise OpenMDAO's totals are used, as follows:
 * the objective and the nonlinear constraints are differentiated in ONE ``_compute_totals`` call
   whose ``of`` list is the driver's ordered nonlinear responses (that is the call a total coloring
   applies to, and the driver keeps the total-jacobian object its first call made);
@@ -69,7 +74,7 @@ DEFAULT_IPOPT_OPTIONS = {
     "linear_solver": "mumps",
     # The low-rank quasi-Newton term as extra rows of the augmented system, factored with it,
     # instead of Sherman-Morrison (2 x history extra back-solves per iteration): same
-    # iterations on the P1 benchmark, 0.1-0.2 s less of IPOPT's own time at 400 nodes.
+    # 20 iterations on P1 at 400 nodes, IPOPT's own time 0.12-0.13 s instead of 0.32-0.33 s.
     "limited_memory_aug_solver": "extended",
     # Suppress the IPOPT banner.
     "sb": "yes",
