@@ -139,3 +139,15 @@ def test_infeasible_problem_is_reported_not_raised():
     assert res["success"] is False and res["converged"] is False
     assert res["ipopt_status"] not in (0, 1)
     assert res["simulate"] is None
+
+
+def test_guessed_controls_lie_within_their_bounds():
+    """Throttle 1 interpolated onto the control nodes must not end one rounding error above 1."""
+    prob, _, _ = ascent.build_problem(plan="free_pitch_throttle",
+                                      num_segments=ascent.FREE_SEED_SEGMENTS)
+    values = prob.driver.get_design_var_values(driver_scaling=False)
+    for name in ("traj.ascent.controls:throttle", "traj.ascent.controls:pitch"):
+        meta = prob.driver._designvars[name]
+        assert np.all(values[name] >= meta["lower"]), name
+        assert np.all(values[name] <= meta["upper"]), name
+    np.testing.assert_allclose(prob.get_val("traj.ascent.controls:throttle"), 1.0, rtol=1e-12)

@@ -108,6 +108,12 @@ def _set_phase(phase, t0, t1, state_fun, states, controls=None):
         phase.set_state_val(name, y[_ROW[name]], time_vals=t)
     for name, fun in (controls or {}).items():
         phase.set_control_val(name, fun(t), time_vals=t)
+        # The interpolation onto the control nodes can put a value on a bound (throttle 1) one
+        # rounding error outside it, which OpenMDAO reports as an infeasible initial design.
+        lower, upper = (phase.control_options[name][k] for k in ("lower", "upper"))
+        if lower is not None or upper is not None:
+            path = f"controls:{name}"
+            phase.set_val(path, np.clip(phase.get_val(path), lower, upper))
 
 
 def set_shooting_guess(traj, case, hist: ShootingHistory):
