@@ -29,7 +29,7 @@ from __future__ import annotations
 
 import numpy as np
 import openmdao.api as om
-from scipy.sparse import csr_matrix, vstack
+from scipy.sparse import coo_matrix, csr_matrix, vstack
 from scipy.sparse.csgraph import breadth_first_order
 
 
@@ -106,7 +106,7 @@ class FeedForwardTotals:
         # Sub-jacobian entries (of, source) of every component, with the source indices.
         conns = model._conn_global_abs_in2out
         conn_graph = model.get_conn_graph()
-        entries = []  # (of id, src id, rows, src flat indices, meta, kind)
+        entries = []  # (of id, src id, rows, src flat indices, meta)
         owner_order = {}  # output id -> position of its component in execution order
         comps = list(model.system_iter(recurse=True, typ=om.ExplicitComponent))
         for pos, comp in enumerate(comps):
@@ -130,7 +130,7 @@ class FeedForwardTotals:
                 if owner_order.get(var_id[src], -1) >= pos:
                     raise ValueError(f"{comp.msginfo}: input '{wrt_name}' comes from "
                                      f"'{src}', computed later: the model has a cycle")
-                entries.append((var_id[of_name], var_id[src], rows, src_idx[cols], meta, kind))
+                entries.append((var_id[of_name], var_id[src], rows, src_idx[cols], meta))
 
         dv_src = [var_id[designvars[n]["source"]] for n in wrt]
         resp_src = [var_id[responses[n]["source"]] for n in of]
@@ -169,11 +169,10 @@ class FeedForwardTotals:
             level_start[level[v] + 1:] += sizes[v]
 
         # One CSR matrix per level >= 1: rows of its outputs, columns of all lower outputs.
+        # (Every level below the top has outputs, since each level is one more than a source's.)
         self._levels = []
         for k in range(1, nlev):
             lev = [e for e in keep if level[e[0]] == k]
-            if not lev:
-                continue
             r = np.concatenate([offset[e[0]] + e[2] for e in lev]) - level_start[k]
             c = np.concatenate([offset[e[1]] + e[3] for e in lev])
             nrow = level_start[k + 1] - level_start[k]
@@ -206,6 +205,7 @@ class FeedForwardTotals:
                                           for n in wrt])
         self.shape = (self._row_pos.size, self._col_pos.size)
         self._colors = None
+        self._y = None  # derivatives of every relevant output, one column per color
         self._comps = [c for c in comps if any(var_id[n] in relevant
                                                 for n in c._var_abs2meta["output"])]
 
@@ -221,14 +221,10 @@ class FeedForwardTotals:
         for k, mat, slot, _ in self._levels:
             pattern = csr_matrix((np.ones(mat.nnz, dtype=bool), mat.indices, mat.indptr),
                                  shape=mat.shape)
-            if stack.shape[0] < self._level_start[k]:  # a level with no outputs of its own
-                stack = vstack([stack, csr_matrix((self._level_start[k] - stack.shape[0],
-                                                   ncol), dtype=bool)], format="csr")
             stack = vstack([stack, pattern @ stack[:self._level_start[k]]], format="csr")
         rows_live = self._row_pos >= 0
         out = stack[np.where(rows_live, self._row_pos, 0)].tocoo()
         keep = rows_live[out.row] & (out.data != 0)
-        from scipy.sparse import coo_matrix
         return coo_matrix((np.ones(keep.sum(), dtype=bool), (out.row[keep], out.col[keep])),
                           shape=self.shape)
 
@@ -261,7 +257,10 @@ class FeedForwardTotals:
         The model must be linearized at the current point (``linearize``); the entries must be
         in the sparsity the colors were computed for.
         """
-        y = np.zeros((self.size, self.num_colors))
+        y = self._y
+        if y is None or y.shape[1] != self.num_colors:
+            y = self._y = np.zeros((self.size, self.num_colors))
+        y[:self._level_start[1]] = 0.0  # the levels above are overwritten below
         y[self._seed_rows, self._seed_cols] = self._seed_vals
         for k, mat, slot, readers in self._levels:
             vals = np.concatenate([_read(meta, n) for meta, n in readers])
