@@ -203,6 +203,8 @@ def test_summary_has_every_key_and_agrees_with_the_python_api(solved):
     assert s["config"] == str(EXAMPLE.resolve()) and s["launchtraj_version"] == __version__
     assert (s["method"], s["plan"], s["optimizer"]) == ("collocation", "guidance", "ipopt")
     assert s["ipopt_status"] in (0, 1) and s["iterations"] > 0 and s["wall_time_s"] > 0
+    assert s["derivatives"] == api["derivatives"]
+    assert s["derivatives"]["method"] == "feedforward" and s["derivatives"]["reason"] == ""
     assert api["converged"]
     assert s["propellant_mass_kg"] == pytest.approx(api["propellant_mass"], rel=5e-3)
     assert s["objective"] == s["propellant_mass_kg"]

@@ -820,7 +820,9 @@ def solve(case: AscentCase | None = None, transcription="radau",
     ``throttle_range`` (min, max over the nodes), ``max_dynamic_pressure``, ``num_nodes``,
     ``orbit`` (``final_orbit``), ``phases`` (names in flight order), ``phase_times``
     ({phase: (t_start, t_end)} [s]), ``constraint_violation`` (largest violation of any
-    driver constraint in driver-scaled units at the end, 0 when all hold), ``simulate``
+    driver constraint in driver-scaled units at the end, 0 when all hold), ``derivatives``
+    (the IPOPT driver's total-derivative path: ``method`` 'feedforward' or 'openmdao', the
+    ``reason`` for OpenMDAO's, ``colors``, ``jacobian_nonzeros``), ``simulate``
     (``simulate_mismatch``, None when ``simulate=False`` or IPOPT failed),
     ``prob``, ``traj``, ``case``. A failing IPOPT run does not raise. Keywords as
     ``build_problem``. With an in-flight start, ``liftoff_mass`` is the initial mass and
@@ -875,6 +877,10 @@ def solve(case: AscentCase | None = None, transcription="radau",
                             float(prob.get_val(f"traj.{p}.timeseries.time")[-1, 0]))
                         for p in names},
         "constraint_violation": violation,
+        "derivatives": {"method": getattr(drv, "totals_method", None),
+                        "reason": getattr(drv, "totals_reason", None),
+                        "colors": getattr(drv, "num_colors", None),
+                        "jacobian_nonzeros": getattr(drv, "jac_nnz", None)},
         "simulate": None, "prob": prob, "traj": traj, "case": case,
     }
     if simulate and success:

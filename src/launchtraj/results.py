@@ -231,6 +231,7 @@ def run_collocation(prepared, out_dir: Path, record: bool, progress: bool, log) 
                           if sim is not None else
                           "not run (solver.simulate = false, or the optimizer failed)"),
         "constraint_violation": res.get("constraint_violation"),
+        "derivatives": res.get("derivatives"),
         "phases": {p: {"start_time_s": phase_times[p][0], "end_time_s": phase_times[p][1]}
                    for p in names},
         "design": design,
