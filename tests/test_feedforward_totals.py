@@ -211,3 +211,84 @@ def test_column_coloring_known_cases():
     for seed in range(5):
         pattern = sparse_random(60, 50, density=0.05, random_state=seed)
         _assert_valid_coloring(pattern, color_columns(pattern))
+
+
+class _SquareAndDistance(om.ExplicitComponent):
+    """y = x**2 (diagonal), f = sum((x - 0.7)**2), with units on every variable."""
+
+    def setup(self):
+        self.add_input("x", np.ones(5), units="m")
+        self.add_output("y", np.ones(5), units="s")
+        self.add_output("f", units="kg")
+        self.add_discrete_input("k", 2)  # discrete: no derivatives, must not get in the way
+        ar = np.arange(5)
+        self.declare_partials("y", "x", rows=ar, cols=ar)
+        self.declare_partials("f", "x")
+
+    def compute(self, inputs, outputs, discrete_inputs, discrete_outputs):
+        outputs["y"] = inputs["x"] ** 2
+        outputs["f"] = np.sum((inputs["x"] - 0.7) ** 2)
+
+    def compute_partials(self, inputs, partials, discrete_inputs):
+        partials["y", "x"] = 2.0 * inputs["x"]
+        partials["f", "x"] = 2.0 * (inputs["x"] - 0.7)
+
+
+def _units_problem(totals="auto", ivc_last=False):
+    """Driver-level units (km, ms, g), slice indices, a discrete input, optionally the
+    independent variables declared after their consumer."""
+    prob = om.Problem(reports=False)
+    model = prob.model
+    ivc = om.IndepVarComp("x", np.array([0.4, 1.3, 0.9, -0.2, 1.1]), units="m")
+    if not ivc_last:
+        model.add_subsystem("ivc", ivc, promotes=["*"])
+    model.add_subsystem("c", _SquareAndDistance(), promotes=["*"])
+    if ivc_last:
+        model.add_subsystem("ivc", ivc, promotes=["*"])
+    model.add_design_var("x", indices=om.slicer[1:], units="km", lower=-0.01, upper=0.01)
+    model.add_objective("f", units="g")
+    model.add_constraint("y", indices=om.slicer[::2], upper=200.0, units="ms", ref=100.0)
+    prob.driver = IpoptDriver(totals=totals)
+    prob.setup()
+    return prob
+
+
+def test_driver_units_slices_discrete_inputs_match_openmdao():
+    _compare_with_openmdao(_units_problem())
+    runs = {}
+    for name, totals, ivc_last in (("openmdao", "openmdao", False), ("auto", "auto", False),
+                                   ("ivc last", "auto", True)):
+        prob = _units_problem(totals, ivc_last)
+        prob.run_driver()
+        runs[name] = prob
+    ref = runs["openmdao"]
+    assert ref.driver.ipopt_status == 0
+    # with the independent variables after their consumer OpenMDAO's single Gauss-Seidel pass
+    # misses their seeds; the feed-forward path follows the connections, not the order
+    for name in ("auto", "ivc last"):
+        prob = runs[name]
+        assert prob.driver.totals_method == "feedforward", prob.driver.totals_reason
+        assert prob.driver.ipopt_status == 0
+        assert prob.driver.ipopt_iterations == ref.driver.ipopt_iterations
+        np.testing.assert_allclose(prob.get_val("x"), ref.get_val("x"), rtol=1e-9)
+    # the constraint binds at sqrt(0.2 s) (units: y in ms on the driver's side)
+    np.testing.assert_allclose(ref.get_val("x")[[2, 4]], np.sqrt(0.2), rtol=1e-7)
+
+
+def test_no_response_depends_on_a_design_variable():
+    prob = om.Problem(reports=False)
+    model = prob.model
+    model.add_subsystem("ivc", om.IndepVarComp("x", 1.0), promotes=["*"])
+    model.add_subsystem("ivc2", om.IndepVarComp("q", 2.0), promotes=["*"])
+    model.add_subsystem("g", om.ExecComp("g = 2 * x"), promotes=["*"])
+    model.add_subsystem("f", om.ExecComp("f = q**2"), promotes=["*"])
+    model.add_design_var("x", lower=0.0, upper=1.0)
+    model.add_objective("f")
+    prob.driver = IpoptDriver(singular_jac_behavior="ignore")
+    prob.setup()
+    result = prob.run_driver()
+    assert result.success and prob.driver.totals_method == "feedforward"
+    assert prob.driver.jac_nnz == 0
+    groups = color_columns(np.zeros((3, 4)))  # no nonzero at all: one color for every column
+    assert len(groups) == 1
+    np.testing.assert_array_equal(groups[0], np.arange(4))

@@ -34,7 +34,9 @@ def color_columns(pattern) -> list[np.ndarray]:
     colors = np.zeros(ncols, dtype=int)
     for col in order:
         rows = csc.indices[csc.indptr[col]:csc.indptr[col + 1]]
-        free = np.flatnonzero(~masks[:, rows].any(axis=1)) if rows.size else np.zeros(1, int)
+        if rows.size == 0:  # an empty column: any color (colors[col] stays 0)
+            continue
+        free = np.flatnonzero(~masks[:, rows].any(axis=1))
         if free.size:
             color = int(free[0])
         else:

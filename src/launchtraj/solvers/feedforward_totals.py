@@ -21,8 +21,9 @@ module does the same arithmetic with the graph laid out once:
   back at the jacobian's nonzeros, with the driver's scaling.
 
 ``ineligibility(problem)`` says why a model cannot be handled this way (implicit components,
-approximated partials, scaled or unit-converted variables, MPI, cycles); the driver then uses
-OpenMDAO's own totals.
+approximated partials, scaled or unit-converted variables, MPI); building ``FeedForwardTotals``
+raises ``NotFeedForward`` for what only the partials show (a cycle, a scipy-matrix sub-jacobian).
+The driver then uses OpenMDAO's own totals.
 """
 
 from __future__ import annotations
@@ -41,6 +42,8 @@ def ineligibility(problem) -> str | None:
     meta_in = model._var_allprocs_abs2meta["input"]
     meta_out = model._var_allprocs_abs2meta["output"]
     for tgt, src in model._conn_global_abs_in2out.items():
+        if tgt not in meta_in:  # a discrete variable: no derivatives
+            continue
         if meta_in[tgt].get("distributed") or meta_out[src].get("distributed"):
             return f"'{tgt}' is distributed"
         if meta_in[tgt]["units"] != meta_out[src]["units"]:
@@ -63,21 +66,24 @@ def _flat_indices(indexer, size):
     """Flat, non-negative indices of an OpenMDAO indexer (None: all ``size`` entries)."""
     if indexer is None:
         return np.arange(size)
-    return np.asarray(indexer.flat(), dtype=int).ravel() % max(size, 1)
+    # shaped_array, not flat(): a slice indexer's flat() is a slice object
+    return np.asarray(indexer.shaped_array(flat=True), dtype=int).ravel() % max(size, 1)
+
+
+class NotFeedForward(ValueError):
+    """The model has something ``FeedForwardTotals`` does not handle (the driver falls back)."""
 
 
 def _subjac_pattern(meta):
-    """(rows, cols, kind) of a declared sub-jacobian; kind says how to read its values."""
+    """(rows, cols) of a declared sub-jacobian, in the order of its stored values."""
     nrows, ncols = meta["shape"]
     if meta.get("rows") is not None:
-        return np.asarray(meta["rows"], dtype=int), np.asarray(meta["cols"], dtype=int), "coo"
+        return np.asarray(meta["rows"], dtype=int), np.asarray(meta["cols"], dtype=int)
     if meta.get("diagonal"):
         idx = np.arange(nrows)
-        return idx, idx, "diagonal"
-    if hasattr(meta["val"], "tocoo"):  # a scipy matrix given as the value
-        return None, None, "sparse"
+        return idx, idx
     rows, cols = np.divmod(np.arange(nrows * ncols), ncols)
-    return rows, cols, "dense"
+    return rows, cols
 
 
 class FeedForwardTotals:
@@ -109,27 +115,30 @@ class FeedForwardTotals:
         entries = []  # (of id, src id, rows, src flat indices, meta)
         owner_order = {}  # output id -> position of its component in execution order
         comps = list(model.system_iter(recurse=True, typ=om.ExplicitComponent))
+        independent = set()  # outputs of independent-variable components: constants here
         for pos, comp in enumerate(comps):
             for name in comp._var_abs2meta["output"]:
                 owner_order[var_id[name]] = pos
+                if isinstance(comp, om.IndepVarComp):
+                    independent.add(var_id[name])
         for pos, comp in enumerate(comps):
             for (of_name, wrt_name), meta in comp._subjacs_info.items():
                 if of_name == wrt_name or not meta.get("dependent", True):
                     continue
                 if wrt_name not in conns:
-                    raise ValueError(f"{comp.msginfo}: partial wrt '{wrt_name}', which is not "
-                                     f"a connected input")
+                    raise NotFeedForward(f"{comp.msginfo}: partial wrt '{wrt_name}', which "
+                                         f"is not a connected input")
+                if hasattr(meta["val"], "tocoo"):
+                    raise NotFeedForward(f"{comp.msginfo}: sub-jacobian ({of_name}, "
+                                         f"{wrt_name}) is a scipy matrix; not supported here")
                 src = conns[wrt_name]
-                rows, cols, kind = _subjac_pattern(meta)
-                if kind == "sparse":
-                    raise ValueError(f"{comp.msginfo}: sub-jacobian ({of_name}, {wrt_name}) "
-                                     f"is a scipy matrix; not supported here")
+                rows, cols = _subjac_pattern(meta)
                 src_idx = conn_graph.get_src_index_array(wrt_name)  # flat, in the source
                 src_idx = (np.arange(meta_out[src]["size"]) if src_idx is None
                            else np.asarray(src_idx, dtype=int).ravel())
-                if owner_order.get(var_id[src], -1) >= pos:
-                    raise ValueError(f"{comp.msginfo}: input '{wrt_name}' comes from "
-                                     f"'{src}', computed later: the model has a cycle")
+                if var_id[src] not in independent and owner_order[var_id[src]] >= pos:
+                    raise NotFeedForward(f"{comp.msginfo}: input '{wrt_name}' comes from "
+                                         f"'{src}', computed later: the model has a cycle")
                 entries.append((var_id[of_name], var_id[src], rows, src_idx[cols], meta))
 
         dv_src = [var_id[designvars[n]["source"]] for n in wrt]
@@ -190,8 +199,12 @@ class FeedForwardTotals:
             return offset[src_id] + _flat_indices(meta["indices"], sizes[src_id])
 
         def scaler(meta, n):
-            s = meta.get("total_scaler")
-            return np.ones(n) if s is None else np.broadcast_to(np.asarray(s, float), (n,))
+            """Driver scaling times the conversion to the units given to the driver."""
+            out = np.ones(n)
+            for key in ("total_scaler", "unit_scaler"):
+                if meta.get(key) is not None:
+                    out = out * np.broadcast_to(np.asarray(meta[key], float), (n,))
+            return out
 
         self._row_pos = np.concatenate([flat(responses[n], s) if s in offset else
                                         np.full(responses[n]["size"], -1)
@@ -223,6 +236,8 @@ class FeedForwardTotals:
                                  shape=mat.shape)
             stack = vstack([stack, pattern @ stack[:self._level_start[k]]], format="csr")
         rows_live = self._row_pos >= 0
+        if stack.shape[0] == 0:  # no response depends on any design variable
+            return coo_matrix(self.shape, dtype=bool)
         out = stack[np.where(rows_live, self._row_pos, 0)].tocoo()
         keep = rows_live[out.row] & (out.data != 0)
         return coo_matrix((np.ones(keep.sum(), dtype=bool), (out.row[keep], out.col[keep])),
@@ -275,6 +290,7 @@ class FeedForwardTotals:
 def _read(meta, n):
     """The ``n`` values of a sub-jacobian in pattern order (a dense one row by row)."""
     val = meta["val"]
-    if isinstance(val, np.ndarray) and val.size == n:
-        return val.ravel()
-    return np.full(n, float(np.asarray(val).ravel()[0]))  # a scalar (e.g. a constant diagonal)
+    if not (isinstance(val, np.ndarray) and val.size == n):  # OpenMDAO stores all n values
+        raise RuntimeError(f"sub-jacobian value of shape {np.shape(val)}, expected {n} "
+                           f"values")
+    return val.ravel()

@@ -36,7 +36,7 @@ from openmdao.core.group import Group
 from openmdao.utils.om_warnings import DriverWarning, issue_warning
 
 from launchtraj.solvers.column_coloring import color_columns
-from launchtraj.solvers.feedforward_totals import FeedForwardTotals, ineligibility
+from launchtraj.solvers.feedforward_totals import FeedForwardTotals, NotFeedForward, ineligibility
 
 try:
     import cyipopt
@@ -369,7 +369,7 @@ class IpoptDriver(Driver):
             try:
                 ff = FeedForwardTotals(prob, self, [obj_name] + self._nl_cons + self._lin_cons,
                                        self._dv_names)
-            except ValueError as err:
+            except NotFeedForward as err:
                 reason = str(err)
         if reason is not None:
             self.totals_reason = reason
@@ -382,7 +382,7 @@ class IpoptDriver(Driver):
         self.sparsity_time = t1 - t0
         self.coloring_time = time.perf_counter() - t1
         self.totals_method = "feedforward"
-        if self._coloring_info.show_summary:
+        if self._coloring_info.dynamic and self._coloring_info.show_summary:
             print(f"{self.msginfo}: total jacobian {ff.shape[0]} x {ff.shape[1]}, "
                   f"{self._ff_sparsity.nnz} nonzeros, {ff.num_colors} colors (feed-forward "
                   f"partials; sparsity {self.sparsity_time:.3f} s, coloring "
