@@ -33,7 +33,7 @@ import numpy as np
 from openmdao.core.analysis_error import AnalysisError
 from openmdao.core.driver import Driver, DriverResult, RecordingDebugging
 from openmdao.core.group import Group
-from openmdao.utils.om_warnings import DriverWarning, issue_warning
+from openmdao.utils.om_warnings import DerivativesWarning, DriverWarning, issue_warning
 
 from launchtraj.solvers.column_coloring import color_columns
 from launchtraj.solvers.feedforward_totals import FeedForwardTotals, NotFeedForward, ineligibility
@@ -418,7 +418,6 @@ class IpoptDriver(Driver):
         if msgs:
             if self.options["singular_jac_behavior"] == "error":
                 raise RuntimeError("\n".join(msgs))
-            from openmdao.utils.om_warnings import DerivativesWarning
             issue_warning("\n".join(msgs), category=DerivativesWarning)
 
     def _feedforward_structure(self):
