@@ -209,5 +209,6 @@ class AscentTrajectoryGroup(om.Group):
 def _timeseries_length(traj, phase_name: str) -> int:
     """Rows of a phase's timeseries: the nodes of its transcription grid (known before setup)."""
     transcription = traj._phases[phase_name].options["transcription"]
-    transcription.init_grid()
+    if transcription.grid_data is None:  # Dymos builds the grid in the transcription's __init__
+        transcription.init_grid()
     return int(transcription.grid_data.num_nodes)
