@@ -6,6 +6,8 @@ the same grid: K intervals of 3 Radau (LGR) collocation points, 3K + 1 state nod
 and a warm-up excluded (the peer's warm-up loads the IPOPT plugin, the library's imports
 dymos). The library's case is read from ``benchmarks/p1.toml``, so the figures are those of
 ``launchtraj solve benchmarks/p1.toml`` (without its simulate() check and output files).
+Also printed: the time per IPOPT iteration of each side (the solve alone over its iterations;
+the library's solve includes its sparsity and coloring) and its log-log slope against nodes.
 
 Run: python benchmarks/bench_p1.py [--repeats 3] [--sizes 16,33,66,133]
 """
@@ -18,6 +20,7 @@ import time
 from pathlib import Path
 
 import common  # noqa: F401  (OpenMDAO's <problem>_out folders go to a temporary directory)
+import numpy as np
 
 from launchtraj import ascent
 
@@ -37,7 +40,7 @@ def solve_library(case, k: int) -> dict:
     res = ascent.solve(case, num_segments={"ascent": k}, simulate=False)
     wall = time.perf_counter() - t0
     return {"objective_kg": res["liftoff_mass"], "iterations": res["ipopt_iterations"],
-            "success": res["converged"], "wall_time_s": wall}
+            "success": res["converged"], "wall_time_s": wall, "solve_time_s": res["wall_time"]}
 
 
 def main(argv=None) -> int:
@@ -67,11 +70,23 @@ def main(argv=None) -> int:
         pw = statistics.median(r["wall_time_s"] for r in peer)
         lo, po = lib[0]["objective_kg"], peer[0]["objective_kg"]
         ok = all(r["success"] for r in lib) and all(r["success"] for r in peer)
-        rows.append((k, lo, po, lw, pw, ok))
+        # time per IPOPT iteration: the solve alone (library: the driver run, including the
+        # sparsity and coloring; peer: nlpsol's call), over the iterations
+        lit = statistics.median(r["solve_time_s"] / max(r["iterations"], 1) for r in lib)
+        pit = statistics.median(r["solve_time_s"] / max(r["iterations"], 1) for r in peer)
+        rows.append((k, lo, po, lw, pw, ok, lit, pit))
         print(f"{k:4d} {3 * k + 1:5d} | {lo:18.3f} {lib[0]['iterations']:3d} {lw:8.3f} | "
               f"{po:15.3f} {peer[0]['iterations']:3d} {pw:8.3f} | {(lo - po) / po:9.1e} "
               f"{lw / pw:6.1f}{'' if ok else '  NOT CONVERGED'}")
-    return 0 if all(r[-1] for r in rows) else 1
+    print("\nTime per IPOPT iteration (solve only / iterations, median) [ms]")
+    for k, *_, lit, pit in rows:
+        print(f"{k:4d} {3 * k + 1:5d} | launchtraj {1e3 * lit:7.2f} | CasADi {1e3 * pit:7.2f}")
+    if len(rows) > 1:
+        nodes = np.log([3 * r[0] + 1 for r in rows])
+        for label, idx in (("launchtraj", 6), ("CasADi", 7)):
+            slope = np.polyfit(nodes, np.log([r[idx] for r in rows]), 1)[0]
+            print(f"log-log slope of the time per iteration vs nodes, {label}: {slope:.2f}")
+    return 0 if all(r[5] for r in rows) else 1
 
 
 if __name__ == "__main__":
