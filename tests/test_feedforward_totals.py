@@ -292,3 +292,18 @@ def test_no_response_depends_on_a_design_variable():
     groups = color_columns(np.zeros((3, 4)))  # no nonzero at all: one color for every column
     assert len(groups) == 1
     np.testing.assert_array_equal(groups[0], np.arange(4))
+
+
+@pytest.mark.parametrize("setting", ["record_derivatives", "debug_print"])
+def test_recorded_or_printed_totals_use_openmdao(setting, tmp_path):
+    prob = _units_problem()
+    if setting == "record_derivatives":
+        prob.driver.recording_options["record_derivatives"] = True
+        prob.driver.add_recorder(om.SqliteRecorder(str(tmp_path / "cases.sql")))
+    else:
+        prob.driver.options["debug_print"] = ["totals"]
+    prob.setup()
+    prob.run_driver()
+    assert prob.driver.totals_method == "openmdao"
+    assert setting.split("_")[0] in prob.driver.totals_reason
+    assert prob.driver.ipopt_status == 0

@@ -364,6 +364,8 @@ class IpoptDriver(Driver):
         reason = ineligibility(prob)
         if reason is None and self.recording_options["record_derivatives"]:
             reason = "record_derivatives is on (recorded through OpenMDAO's totals)"
+        if reason is None and "totals" in self.options["debug_print"]:
+            reason = "debug_print 'totals' is on (printed by OpenMDAO's totals)"
         ff = None
         if reason is None:
             try:
