@@ -369,8 +369,8 @@ class IpoptDriver(Driver):
         ff = None
         if reason is None:
             try:
-                ff = FeedForwardTotals(prob, self, [obj_name] + self._nl_cons + self._lin_cons,
-                                       self._dv_names)
+                self._ff_of = [obj_name] + self._nl_cons + self._lin_cons  # rows of its jacobian
+                ff = FeedForwardTotals(prob, self, self._ff_of, self._dv_names)
             except NotFeedForward as err:
                 reason = str(err)
         if reason is not None:
@@ -405,7 +405,7 @@ class IpoptDriver(Driver):
         cols = np.zeros(self._ff.shape[1], dtype=bool)
         rows[self._ff_rows[nz]] = True
         cols[self._ff_cols[nz]] = True
-        of = [next(iter(self._objs))] + self._nl_cons + self._lin_cons
+        of = self._ff_of
         msgs = []
         if not rows.all():
             sizes = [self._responses[c]["size"] for c in of]
