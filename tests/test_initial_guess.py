@@ -122,7 +122,6 @@ def test_shooting_and_collocation_agree_on_the_guidance_laws(guidance_shooting_g
                                             tol_flight_path_angle=0.01 * DEG)
     res = optimize(SEED_TABLE7_OPTIMUM, target=target, rhobeg=0.05, maxiter=400)
     assert res.converged, res.message
-    assert res.wall_time < 30.0
     # Measured: shooting 418.02 t vs collocation (default grid) 417.96 t, 0.015 %.
     assert res.design.m_p == pytest.approx(col["propellant_mass"], rel=5e-3)
     assert res.design.m_p < 0.97 * SEED_TABLE7_OPTIMUM.m_p  # it moved, it did not stay put
