@@ -13,12 +13,17 @@ sqrt(mu/r) - w r, flight-path angle 0), minimum propellant mass:
 
 Every collocation result is re-integrated with Dymos ``simulate()``. Run:
 
-    python examples/ssto_seed/ssto_seed.py            # full grids, writes docs/results/
-    python examples/ssto_seed/ssto_seed.py --quick    # coarse grids, no COBYLA, prints only
+    python examples/ssto_seed/ssto_seed.py                # full grids, PNGs into out/
+    python examples/ssto_seed/ssto_seed.py --out DIR      # full grids, PNGs into DIR
+    python examples/ssto_seed/ssto_seed.py --write-docs   # full grids, PNGs into docs/results/
+                                                          # (the tracked figures)
+    python examples/ssto_seed/ssto_seed.py --quick        # coarse grids, no COBYLA, prints
+                                                          # only (PNGs too with --out DIR)
 """
 
 from __future__ import annotations
 
+import argparse
 import sys
 import time
 from pathlib import Path
@@ -39,7 +44,8 @@ from launchtraj.shooting.propagate import DEG, final_orbit
 from launchtraj.shooting.rhs import AscentRHS
 from launchtraj.shooting.vehicle import SEED_SSTO
 
-RESULTS = Path(__file__).parents[2] / "docs" / "results"
+RESULTS = Path(__file__).parents[2] / "docs" / "results"  # tracked: only with --write-docs
+DEFAULT_OUT = Path("out")  # relative to the working directory (ignored by git)
 FULL_GRIDS = {"guidance": SEED_SEGMENTS, "free_pitch": FREE_SEED_SEGMENTS,
               "free_pitch_throttle": FREE_SEED_SEGMENTS}
 PLANS = {"b": ("guidance-law phases, IPOPT", "guidance"),
@@ -115,23 +121,39 @@ def table(rows: list[dict]) -> str:
     return head + "\n".join(lines) + "\n"
 
 
-def main(quick: bool = False) -> list[dict]:
+def main(quick: bool = False, out_dir=None) -> list[dict]:
+    """Solve the variants and print the table; write the PNGs into ``out_dir``.
+
+    ``out_dir`` None: ``out/`` for a full run, no PNGs for a quick one.
+    """
     labels = list(SHOOTING)[:1] if quick else list(SHOOTING)
     rows = [shooting(label, quick) for label in labels] + [collocation(k, quick) for k in PLANS]
     print(table(rows))
-    if not quick:
-        RESULTS.mkdir(parents=True, exist_ok=True)
+    if out_dir is None and not quick:
+        out_dir = DEFAULT_OUT
+    if out_dir is not None:
+        out_dir = Path(out_dir)
+        out_dir.mkdir(parents=True, exist_ok=True)
         # the table goes into docs/results/ssto_seed.md by hand, with the reading of it
         plots.plot_histories({r["label"]: r["history"] for r in rows},
-                             RESULTS / "ssto_seed_all.png",
+                             out_dir / "ssto_seed_all.png",
                              "Seed SSTO, 200 km circular: the four variants")
         for r in rows[len(labels):]:
             key = r["label"][1]
             plots.plot_histories({"collocation": r["history"], "simulate()": r["simulated"]},
-                                 RESULTS / f"ssto_seed_{key}.png", r["label"])
+                                 out_dir / f"ssto_seed_{key}.png", r["label"])
+        print(f"plots written to {out_dir}")
     return rows
 
 
 if __name__ == "__main__":
-    rows = main(quick="--quick" in sys.argv)
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--quick", action="store_true",
+                    help="coarse grids, one short COBYLA run; no PNGs unless --out is given")
+    where = ap.add_mutually_exclusive_group()
+    where.add_argument("--out", type=Path, help=f"directory for the PNGs (default: {DEFAULT_OUT}/)")
+    where.add_argument("--write-docs", action="store_true",
+                       help=f"write the PNGs into {RESULTS} (the tracked figures)")
+    args = ap.parse_args()
+    rows = main(quick=args.quick, out_dir=RESULTS if args.write_docs else args.out)
     sys.exit(0 if all(r["converged"] for r in rows) else 1)
