@@ -47,8 +47,9 @@ def _phase_2d(estimate, vehicle, guidance, guidance_options, transcription, num_
                                                                    segment_ends))
     time_kwargs = {}
     if timed:
-        # The guidance laws take local phase time and the phase duration (DESIGN.md:
-        # handling these by hand gave the seed its noisy bilinear-tangent pitch).
+        # The guidance laws take local phase time and the phase duration (docs/phases.md,
+        # "Phase builders": handling these by hand gave the seed its noisy bilinear-tangent
+        # pitch, seed section 7.2).
         time_kwargs = {"time_phase_targets": ["t_phase"], "t_duration_targets": ["t_duration"]}
     phase.set_time_options(units="s", duration_bounds=estimate.duration_bounds,
                            **time_scaling(estimate), **time_kwargs)

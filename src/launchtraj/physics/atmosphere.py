@@ -12,7 +12,8 @@ Geometric altitude h, layer i = [h_i, h_{i+1}) of ``SEED_TABLE_2``:
   temperature jumps down and could not be monotone. The node-to-node rates differ from the
   printed ones by < 2.5 % below 86 km, make T continuous, hit US76 exactly at the nodes, and
   feed the same T into the pressure, so p and T stay hydrostatically consistent.
-- Pressure, eq 6.14 with the minus sign the seed's print drops (DESIGN.md):
+- Pressure, eq 6.14 with the minus sign the seed's print drops (docs/models.md,
+  "Atmosphere"):
   p = p_i [1 + a (h - h_i)/T_i]^(-(g0/(a R_i)) (1 + beta (T_i/a - h_i))) exp(beta g0 (h - h_i)/(a R_i)),
   and for isothermal layers
   p = p_i exp(-(g0 (h - h_i)/(R_i T_i)) (1 - beta (h + h_i)/2)),
