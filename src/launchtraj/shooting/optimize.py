@@ -43,11 +43,6 @@ DESIGN_BOUNDS = np.array([
 ])
 """Bounds of seed table 5 in SI units, rows in the order of ``DesignParameters.NAMES``."""
 
-SEED_SPEED_TARGET = 7319.16
-"""Seed table 3 final speed [m/s]: sqrt(mu/r) - w R_e at 200 km, i.e. the *surface* rotation
-speed subtracted instead of w r; the relative speed of the circular orbit is 7304.58 m/s."""
-
-
 @dataclass(frozen=True)
 class FinalConditions:
     """Targets and tolerances of the final boundary conditions (seed table 3).

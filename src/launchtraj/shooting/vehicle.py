@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 
 from launchtraj.physics.aero_tables import DragCoefficientTable, resolve_drag_table
 
@@ -52,16 +52,8 @@ class SingleStageVehicle:
         """Total mass flow [kg/s] = throttle * engine_count * mass_flow_max (seed eq 6.24)."""
         return self.throttle * self.engine_count * self.mass_flow_max
 
-    def burn_time(self, propellant_mass: float | None = None) -> float:
-        """Time to exhaust ``propellant_mass`` (default: the vehicle's) at constant flow [s]."""
-        mp = self.propellant_mass if propellant_mass is None else propellant_mass
-        return mp / self.mass_flow
-
     def resolved_drag_table(self) -> DragCoefficientTable:
         return resolve_drag_table(self.drag_table)
-
-    def with_propellant(self, propellant_mass: float) -> SingleStageVehicle:
-        return replace(self, propellant_mass=float(propellant_mass))
 
 
 SEED_SSTO = SingleStageVehicle()
