@@ -3,7 +3,8 @@
 import openmdao.api as om
 
 from launchtraj.components.eom.eom2d import Eom2DComp
-from launchtraj.odes.forces import add_force_models, declare_force_options
+from launchtraj.components.path.angle_of_attack import AngleOfAttackComp
+from launchtraj.odes.forces import add_force_models, add_path_models, declare_force_options
 
 
 class Ascent2DODE(om.Group):
@@ -12,9 +13,15 @@ class Ascent2DODE(om.Group):
     States: radius, longitude, speed, flight_path_angle, mass. Steering: ``pitch`` comes from
     the guidance component given by option ``guidance`` (a component class taking
     ``flight_path_angle`` and, for time-dependent laws, ``t_phase``/``t_duration``), or is an
-    input (a Dymos control) when ``guidance`` is None. Vehicle quantities are promoted inputs:
-    isp, mass_flow_max, nozzle_exit_area, engine_count, reference_area,
-    drag_coefficient_scale; throttle defaults to 1. No lift (seed section 6.4).
+    input (a Dymos control) when ``guidance`` is None. ``angle_of_attack`` [rad] = pitch -
+    flight_path_angle comes from the guidance component, or from ``AngleOfAttackComp`` when
+    ``guidance`` is None. Vehicle quantities are promoted inputs: isp, mass_flow_max,
+    nozzle_exit_area, engine_count, reference_area, drag_coefficient_scale; throttle defaults
+    to 1. No lift (seed section 6.4).
+
+    Path outputs (``odes.forces.add_path_models``): axial_acceleration [m/s**2] = (T - D)/m,
+    dynamic_pressure_angle_of_attack [Pa*rad] = q alpha, free_molecular_heat_flux [W/m**2] =
+    0.5 rho v^3.
     """
 
     def initialize(self):
@@ -33,6 +40,10 @@ class Ascent2DODE(om.Group):
             self.add_subsystem("guidance",
                                guidance(num_nodes=nn, **self.options["guidance_options"]),
                                promotes=["*"])
+        else:
+            self.add_subsystem("angle_of_attack", AngleOfAttackComp(num_nodes=nn),
+                               promotes=["*"])
         # lift (0 N) and throttle (1) keep their shared defaults (launchtraj.variables) unless
         # a phase connects them.
         self.add_subsystem("eom", Eom2DComp(num_nodes=nn, planet=planet), promotes=["*"])
+        add_path_models(self, nn)

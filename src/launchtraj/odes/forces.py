@@ -2,7 +2,9 @@
 
 ``declare_force_options`` declares the model choices on an ODE group's options and
 ``add_force_models`` adds the components, promoted by name, so that the 2D ascent ODE and the
-vertical-rise ODE differ only in their equations of motion.
+vertical-rise ODE differ only in their equations of motion. ``add_path_models`` adds the
+path-constraint outputs (``physics/path_quantities.py``), the same names in every ODE so that
+every phase's timeseries can carry them.
 """
 
 from launchtraj.components.aerodynamics.constant_drag_coefficient import (
@@ -16,6 +18,11 @@ from launchtraj.components.atmosphere.mach import MachNumberComp
 from launchtraj.components.atmosphere.standard import StandardAtmosphereComp
 from launchtraj.components.eom.altitude import AltitudeComp
 from launchtraj.components.gravity.point_mass import PointMassGravityComp
+from launchtraj.components.path.axial_acceleration import AxialAccelerationComp
+from launchtraj.components.path.dynamic_pressure_angle_of_attack import (
+    DynamicPressureAngleOfAttackComp,
+)
+from launchtraj.components.path.free_molecular_heat_flux import FreeMolecularHeatFluxComp
 from launchtraj.components.propulsion.mass_flow import MassFlowComp
 from launchtraj.components.propulsion.thrust import ThrustComp
 from launchtraj.constants import EARTH, Planet
@@ -85,4 +92,27 @@ def add_force_models(group, nn, options):
     group.add_subsystem("thrust", ThrustComp(num_nodes=nn), promotes=["*"])
     group.add_subsystem("mass_flow", MassFlowComp(num_nodes=nn), promotes=["*"])
     group.add_subsystem("gravity", PointMassGravityComp(num_nodes=nn, planet=planet),
+                        promotes=["*"])
+
+
+PATH_OUTPUTS = {"axial_acceleration": "m/s**2", "dynamic_pressure_angle_of_attack": "Pa*rad",
+                "free_molecular_heat_flux": "W/m**2"}
+"""The outputs ``add_path_models`` gives every ODE, with their units (for timeseries)."""
+
+
+def add_path_models(group, nn):
+    """Axial acceleration (T - D)/m, q alpha and free-molecular heat flux 0.5 rho v^3.
+
+    Eq PQ-2 to PQ-4 of ``physics/path_quantities.py``, for path constraints and the
+    fairing-jettison condition. Call it after ``add_force_models`` and after whatever gives
+    the group its ``angle_of_attack`` (guidance or ``AngleOfAttackComp``): the group runs its
+    subsystems in order. Nothing in the ODE depends on these outputs. Where no component gives
+    ``angle_of_attack`` (the vertical rise) the input keeps its shared default, 0 rad
+    (``launchtraj.variables``), and q alpha is 0.
+    """
+    group.add_subsystem("axial_acceleration", AxialAccelerationComp(num_nodes=nn),
+                        promotes=["*"])
+    group.add_subsystem("dynamic_pressure_angle_of_attack",
+                        DynamicPressureAngleOfAttackComp(num_nodes=nn), promotes=["*"])
+    group.add_subsystem("free_molecular_heat_flux", FreeMolecularHeatFluxComp(num_nodes=nn),
                         promotes=["*"])

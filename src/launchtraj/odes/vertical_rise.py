@@ -3,7 +3,7 @@
 import openmdao.api as om
 
 from launchtraj.components.eom.vertical_rise import VerticalRiseEomComp
-from launchtraj.odes.forces import add_force_models, declare_force_options
+from launchtraj.odes.forces import add_force_models, add_path_models, declare_force_options
 
 
 class VerticalRiseODE(om.Group):
@@ -16,6 +16,13 @@ class VerticalRiseODE(om.Group):
     States: radius, speed, mass (no longitude, no flight-path angle: both are constant).
     Vehicle quantities are promoted inputs as in ``Ascent2DODE``; ``latitude`` (static, rad)
     is the launch-site latitude of the centripetal term. Throttle defaults to 1.
+
+    Path outputs as in ``Ascent2DODE`` (``odes.forces.add_path_models``), so every phase has
+    the same timeseries names: axial_acceleration [m/s**2] = (T - D)/m, free_molecular_heat_flux
+    [W/m**2] = 0.5 rho v^3 and dynamic_pressure_angle_of_attack [Pa*rad], which is 0 here:
+    thrust and velocity are both vertical, so no component gives ``angle_of_attack`` and that
+    input keeps its shared default of 0 rad (``launchtraj.variables``). It stays an input so the
+    q alpha relation is the same component in every phase; do not connect it.
     """
 
     def initialize(self):
@@ -28,3 +35,4 @@ class VerticalRiseODE(om.Group):
         add_force_models(self, nn, self.options)
         self.add_subsystem("eom", VerticalRiseEomComp(num_nodes=nn, planet=planet),
                            promotes=["*"])
+        add_path_models(self, nn)

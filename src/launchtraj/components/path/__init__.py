@@ -1,0 +1,1 @@
+"""Path-constraint components: angle of attack, q alpha, axial acceleration, heat flux."""
