@@ -41,6 +41,8 @@ from launchtraj.phases.common import (
 from launchtraj.phases.free_control import free_control_phase
 from launchtraj.physics import orbit
 from launchtraj.solvers import make_driver
+from launchtraj.solvers import settings
+from launchtraj.solvers.settings import CONVERGED_CONSTRAINT_VIOLATION, constraint_violation
 
 PHASES = ("liftoff", "pitch_over", "decay", "gravity_turn", "bilinear_tangent")
 """Phases of the guidance-law plan."""
@@ -584,41 +586,6 @@ def set_group_guess(prob: om.Problem, group, guess="shooting") -> dict:
     return info
 
 
-def _driver_options(optimizer, print_level, driver_options):
-    """Constructor options of ``make_driver(optimizer)``: the library's IPOPT settings
-    translated per driver, then ``driver_options`` on top (as that driver takes them)."""
-    ipopt = {"mu_strategy": "adaptive", "constr_viol_tol": 1e-8}
-    key = str(optimizer).strip().lower()
-    if key == "ipopt":
-        opts = {"print_level": print_level, "max_iter": 500, "tol": 1e-6,
-                "ipopt_options": ipopt}
-    elif key == "pyoptsparse-ipopt":
-        opts = {"print_results": print_level > 0,
-                "opt_settings": {"print_level": print_level, "max_iter": 500, "tol": 1e-6,
-                                 **ipopt}}
-    elif key == "slsqp":
-        opts = {"maxiter": 500, "tol": 1e-6, "disp": print_level > 0}
-    else:
-        opts = {}  # make_driver raises on the name
-    user = dict(driver_options or {})
-    for nested in ("ipopt_options", "opt_settings"):  # options of IPOPT itself: merged
-        if nested in user and nested in opts:
-            user[nested] = {**opts[nested], **user[nested]}
-    opts.update(user)
-    return opts
-
-
-def _add_recorder(driver, recorder):
-    """An SqliteRecorder on the driver; a directory gets ``cases.sql`` inside it."""
-    path = Path(recorder)
-    if path.is_dir():
-        path = path / "cases.sql"
-    driver.add_recorder(om.SqliteRecorder(str(path)))
-    for what in ("record_desvars", "record_objectives", "record_constraints"):
-        driver.recording_options[what] = True
-    return path
-
-
 def build_problem(case: AscentCase | None = None, transcription="radau",
                   num_segments: dict | int | None = None, order: int = 3, driver_options=None,
                   atmosphere: str | None = None, drag_table=None, plan: str | None = None,
@@ -662,14 +629,14 @@ def build_problem(case: AscentCase | None = None, transcription="radau",
     model = AscentTrajectoryGroup(case=case, transcription=transcription,
                                   num_segments=num_segments, order=order)
     prob = om.Problem(model=model, reports=False)
-    prob.driver = make_driver(optimizer, **_driver_options(optimizer, print_level,
+    prob.driver = make_driver(optimizer, **settings.driver_options(optimizer, print_level,
                                                            driver_options))
     # Total sparsity from one full jacobian: OpenMDAO fills the sub-jacobians with random
     # values while detecting it (randomize_subjacs), so a second or third pass (the default
     # is 3) only repeats the same structure; at 400 nodes each pass costs ~1 s (benchmarks/).
     prob.driver.declare_coloring(num_full_jacs=1, show_summary=print_level > 0)
     if recorder is not None:
-        prob.recorder_path = _add_recorder(prob.driver, recorder)
+        prob.recorder_path = settings.add_recorder(prob.driver, recorder)
     # Forward mode: the total coloring is then a column coloring only. In 'auto' OpenMDAO also
     # computes the reverse and the bidirectional colorings to pick the best, in pure Python:
     # at 400 nodes that took 5.7 s of an 8.1 s P1 solve, for 14 colors either way.
@@ -739,9 +706,6 @@ CONVERGED_TOLERANCES = {"radius": 1.0, "speed": 1.0e-2, "flight_path_angle": 1.0
                         "mass": 1.0}
 """Final-state errors [m, m/s, rad, kg] within which a successful run counts as converged."""
 
-CONVERGED_CONSTRAINT_VIOLATION = 1.0e-6
-"""Largest driver-scaled constraint violation (defects, linkages, boundary constraints) of a
-run that counts as converged: IPOPT's 'solved to acceptable level' allows up to 1e-2."""
 
 
 def _design(prob, case):
@@ -777,31 +741,6 @@ def final_orbit(final: dict, planet: Planet = EARTH) -> dict:
     elements, _ = orbit.planar(state, False, planet.mu, planet.radius, planet.rotation_rate)
     return {k: float(elements[k][0]) for k in ("perigee_altitude", "apogee_altitude",
                                                "eccentricity", "semi_major_axis")}
-
-
-def constraint_violation(driver) -> float:
-    """Largest violation of the driver's constraints, in driver-scaled units (0: feasible).
-
-    Equality: |c - equals|; inequality: how far c is below ``lower`` or above ``upper``; the
-    bounds (kept in model units by OpenMDAO) are scaled as the values: (x + adder) * scaler.
-    """
-    values = driver.get_constraint_values(driver_scaling=True)
-    worst = 0.0
-    for name, meta in driver._cons.items():
-        c = np.ravel(values[name])
-        scaler = 1.0 if meta["total_scaler"] is None else meta["total_scaler"]
-        adder = 0.0 if meta["total_adder"] is None else meta["total_adder"]
-
-        def scaled(bound, scaler=scaler, adder=adder):
-            return (np.ravel(bound) + adder) * scaler
-
-        if meta["equals"] is not None:
-            worst = max(worst, float(np.max(np.abs(c - scaled(meta["equals"])), initial=0.0)))
-            continue
-        for bound, sign in ((meta["lower"], -1.0), (meta["upper"], 1.0)):
-            if bound is not None and np.all(np.abs(np.ravel(bound)) < 1e29):
-                worst = max(worst, float(np.max(sign * (c - scaled(bound)), initial=0.0)))
-    return worst
 
 
 def solve(case: AscentCase | None = None, transcription="radau",

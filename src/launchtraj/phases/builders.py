@@ -25,6 +25,7 @@ from launchtraj.phases.common import (
     STATES_2D,
     STATES_VERTICAL,
     PhaseEstimate,
+    add_flight_timeseries,
     add_states,
     add_vehicle_parameters,
     make_transcription,
@@ -55,11 +56,8 @@ def _phase_2d(estimate, vehicle, guidance, guidance_options, transcription, num_
                            **time_scaling(estimate), **time_kwargs)
     add_states(phase, STATES_2D, estimate, planet)
     add_vehicle_parameters(phase, vehicle)
-    phase.add_timeseries_output("pitch", units="rad")
-    phase.add_timeseries_output("angle_of_attack", units="rad")
-    phase.add_timeseries_output("altitude", units="m")
-    phase.add_timeseries_output("dynamic_pressure", units="Pa")
-    phase.add_timeseries_output("thrust", units="N")
+    add_flight_timeseries(phase, ("pitch", "angle_of_attack", "altitude", "dynamic_pressure",
+                                  "thrust"))
     return phase
 
 
@@ -84,9 +82,7 @@ def vertical_liftoff_phase(estimate: PhaseEstimate, vehicle: dict, transcription
     phase.add_parameter("latitude", val=estimate.parameters.get("latitude", 0.0), units="rad",
                         opt=False, static_target=True, targets=["latitude"],
                         include_timeseries=False)
-    phase.add_timeseries_output("altitude", units="m")
-    phase.add_timeseries_output("dynamic_pressure", units="Pa")
-    phase.add_timeseries_output("thrust", units="N")
+    add_flight_timeseries(phase)
     return phase
 
 
@@ -180,3 +176,30 @@ GUIDANCE_PHASE_BUILDERS = {"liftoff": vertical_liftoff_phase,
                            "gravity_turn": gravity_turn_phase,
                            "bilinear_tangent": bilinear_tangent_phase}
 """Phase name -> builder, in the seed's flight order (section 6.1)."""
+
+
+def coast_phase(estimate: PhaseEstimate, vehicle: dict, transcription="radau",
+                num_segments: int = 6, order: int = 3, planet: Planet = EARTH,
+                atmosphere: str = "standard", drag_table=None, segment_ends=None,
+                air=None) -> dm.Phase:
+    """Coast with the engines off: the 2D ascent ODE with ``engine_count`` 0 (no thrust, no
+    mass flow, seed eq 6.22-6.24 with n = 0), drag still acting.
+
+    The pitch is irrelevant without thrust or lift; it follows the flight path (the gravity
+    turn law) so the timeseries stay defined. The end (a duration, the apoapsis, an altitude)
+    is the trajectory's business.
+    """
+    phase = _phase_2d(estimate, dict(vehicle, engine_count=0.0), GravityTurnGuidanceComp,
+                      None, transcription, num_segments, order, planet, atmosphere,
+                      drag_table, timed=False, segment_ends=segment_ends, air=air)
+    return phase
+
+
+PHASE_BUILDERS = {"vertical_liftoff": vertical_liftoff_phase,
+                  "linear_pitch_over": linear_pitch_over_phase,
+                  "exponential_decay": exponential_decay_phase,
+                  "gravity_turn": gravity_turn_phase,
+                  "bilinear_tangent": bilinear_tangent_phase,
+                  "coast": coast_phase}
+"""Phase kind (``launchtraj.mission.plan.PhaseKind``) -> builder; free control is
+``phases.free_control.free_control_phase``."""

@@ -116,6 +116,21 @@ def add_vehicle_parameters(phase: dm.Phase, vehicle: dict):
                             static_target=True, targets=[name], include_timeseries=False)
 
 
+def add_flight_timeseries(phase: dm.Phase, names=("altitude", "dynamic_pressure", "thrust")):
+    """Timeseries outputs every phase reports: ``names`` and the path quantities
+    (``odes.forces.PATH_OUTPUTS``: axial acceleration, q alpha, free-molecular heat flux)."""
+    from launchtraj.odes.forces import PATH_OUTPUTS
+
+    for name in names:
+        phase.add_timeseries_output(name, units=_TIMESERIES_UNITS[name])
+    for name, units in PATH_OUTPUTS.items():
+        phase.add_timeseries_output(name, units=units)
+
+
+_TIMESERIES_UNITS = {"altitude": "m", "dynamic_pressure": "Pa", "thrust": "N",
+                     "mass_flow": "kg/s", "pitch": "rad", "angle_of_attack": "rad"}
+
+
 def set_phase_guess(phase: dm.Phase, estimate: PhaseEstimate, state_names):
     """Linear interpolation between the estimate's end values (call after ``setup``)."""
     phase.set_time_val(initial=estimate.t_initial, duration=estimate.duration, units="s")

@@ -17,6 +17,7 @@ from launchtraj.odes.ascent_2d import Ascent2DODE
 from launchtraj.phases.common import (
     STATES_2D,
     PhaseEstimate,
+    add_flight_timeseries,
     add_states,
     add_vehicle_parameters,
     make_transcription,
@@ -67,8 +68,6 @@ def free_control_phase(estimate: PhaseEstimate, vehicle: dict, transcription="ra
         phase.add_control("throttle", units=None, opt=True, lower=throttle_min, upper=1.0,
                           ref=1.0, continuity=True, rate_continuity=True,
                           targets=["throttle"])
-    phase.add_timeseries_output("altitude", units="m")
-    phase.add_timeseries_output("dynamic_pressure", units="Pa")
-    phase.add_timeseries_output("thrust", units="N")
-    phase.add_timeseries_output("mass_flow", units="kg/s")
+    add_flight_timeseries(phase, ("angle_of_attack", "altitude", "dynamic_pressure", "thrust",
+                                  "mass_flow"))
     return phase

@@ -112,22 +112,31 @@ class AscentRHS:
         Propulsion and aerodynamic data (the propellant mass does not enter the rates).
     planet : Planet
         Gravity, radius and rotation rate (``rotation_rate = 0`` for a non-rotating planet).
-    atmosphere_model : {'standard', 'exponential_a', 'exponential_b'}
+    atmosphere_model : {'standard', 'exponential_a', 'exponential_b', 'exponential'}
         As the ODE group's ``atmosphere`` option: the exponential models give density and
         pressure, the speed of sound still comes from the standard atmosphere.
+    atmosphere_options : dict, optional
+        As the ODE group's ``atmosphere_options``: ``gamma`` ('standard'), ``rho_ref``,
+        ``h_scale``, ``p_ref`` (exponential models; 'exponential' needs the first two).
     latitude : float
         Launch-site latitude for the vertical rise [rad]; the planar EOM is equatorial, so 0.
     """
 
     def __init__(self, vehicle: SingleStageVehicle, planet: Planet = EARTH,
-                 atmosphere_model: str = "standard", latitude: float = 0.0):
-        if atmosphere_model not in ("standard", "exponential_a", "exponential_b"):
+                 atmosphere_model: str = "standard", latitude: float = 0.0,
+                 atmosphere_options: dict | None = None):
+        if atmosphere_model not in ("standard", "exponential_a", "exponential_b",
+                                    "exponential"):
             raise ValueError(f"unknown atmosphere model {atmosphere_model!r}")
         self.vehicle = vehicle
         self.planet = planet
         self.atmosphere_model = atmosphere_model
-        self._exp = (None if atmosphere_model == "standard"
-                     else atmosphere.EXPONENTIAL_MODELS[atmosphere_model[-1]])
+        opts = dict(atmosphere_options or {})
+        self._gamma = {"gamma": opts.pop("gamma")} if "gamma" in opts else {}
+        self._exp = None
+        if atmosphere_model != "standard":
+            named = atmosphere.EXPONENTIAL_MODELS.get(atmosphere_model[-1], {})
+            self._exp = {**named, **opts}
         self._table = vehicle.resolved_drag_table()
         self._cd_in = {"drag_coefficient_scale": _a(vehicle.drag_coefficient_scale)}
         self._area = _a(vehicle.reference_area)
@@ -146,13 +155,15 @@ class AscentRHS:
         self._w = planet.rotation_rate
 
     # ------------------------------------------------------------------ shared force models
-    def forces(self, radius, speed):
+    def forces(self, radius, speed, throttle=None):
         """Altitude, thrust, drag, gravity (and the intermediate values) at (radius, speed).
 
         Arrays of any common shape; returns a dict of arrays keyed by the ODE's output names.
+        ``throttle`` (array) replaces the vehicle's constant throttle.
         """
+        prop = self._prop_in if throttle is None else dict(self._prop_in, throttle=throttle)
         alt = frames.altitude({"radius": radius}, False, self._r_ref)[0]["altitude"]
-        atm = atmosphere.standard_atmosphere({"altitude": alt}, False)[0]
+        atm = atmosphere.standard_atmosphere({"altitude": alt}, False, **self._gamma)[0]
         if self._exp is not None:
             exp = atmosphere.exponential_atmosphere({"altitude": alt}, False, **self._exp)[0]
             density, pressure = exp["density"], exp["pressure"]
@@ -166,7 +177,7 @@ class AscentRHS:
                                           False)[0]["dynamic_pressure"]
         drag = aerodynamics.drag_force({"dynamic_pressure": q, "drag_coefficient": cd,
                                         "reference_area": self._area}, False)[0]["drag"]
-        thrust = propulsion.thrust({"pressure": pressure, **self._prop_in}, False)[0]["thrust"]
+        thrust = propulsion.thrust({"pressure": pressure, **prop}, False)[0]["thrust"]
         g = gravity.point_mass({"radius": radius}, False, self._mu)[0]["gravity"]
         return {"altitude": alt, "density": density, "pressure": pressure, "mach": mach,
                 "drag_coefficient": cd, "dynamic_pressure": q, "drag": drag,
@@ -195,6 +206,27 @@ class AscentRHS:
         out["pitch"] = pitch
         out.update(f)
         return out
+
+    def planar_steered(self, pitch, throttle=None):
+        """f(t, y) of the 2D EOM with ``pitch(t, fpa)`` [rad] and an optional ``throttle(t)``
+        history (a re-integration of collocated controls)."""
+        w, zero, forces, rates = self._w, self._zero, self.forces, eom2d.rates
+
+        def f(t, y):
+            r, v, phi, m = y[0:1], y[2:3], y[3:4], y[4:5]
+            thr = None if throttle is None else _a(throttle(t))
+            fo = forces(r, v, thr)
+            out, _ = rates({"radius": r, "speed": v, "flight_path_angle": phi, "mass": m,
+                            "thrust": fo["thrust"], "drag": fo["drag"], "lift": zero,
+                            "pitch": pitch(t, phi), "gravity": fo["gravity"]}, False, w)
+            mdot = self.mass_rate
+            if thr is not None:
+                mdot = propulsion.mass_flow({**self._prop_in, "throttle": thr},
+                                            False)[0]["mass_rate"][0]
+            return np.array([out["radius_rate"][0], out["longitude_rate"][0],
+                             out["speed_rate"][0], out["flight_path_angle_rate"][0], mdot])
+
+        return f
 
     def planar(self, law: PitchLaw):
         """Return f(t, y) for y = (radius, longitude, speed, flight_path_angle, mass)."""

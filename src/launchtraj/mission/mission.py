@@ -1,0 +1,139 @@
+"""The mission: vehicle, site, start, target, models, plan, objective and path constraints.
+
+``Mission`` is the one data model of the library: the Python API builds it, a config file
+loads into it (``launchtraj.config``), and the trajectory builder, the initial guess, the
+results and the plots read it. Its validators check each section alone (pydantic) and then the
+sections against each other (``_cross_checks``): every error names its location.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from pydantic import Field, model_validator
+
+from launchtraj.constants import G0
+from launchtraj.mission import checks
+from launchtraj.mission.base import Section
+from launchtraj.mission.environment import Environment
+from launchtraj.mission.plan import Plan
+from launchtraj.mission.target import (
+    InitialState,
+    LaunchSite,
+    Objective,
+    PathConstraints,
+    Target,
+)
+from launchtraj.mission.vehicle import Vehicle
+
+
+@dataclass(frozen=True)
+class Drop:
+    """Masses dropped at the end of ascent phase ``after`` (index): separated stages and/or
+    the fairing."""
+
+    after: int
+    stages: tuple[str, ...]
+    fairing: bool
+
+
+class Mission(Section):
+    """A launcher mission (module docstring)."""
+
+    name: str = Field("mission", min_length=1, description="mission name")
+    description: str = Field("", description="one line on the mission")
+    vehicle: Vehicle = Field(description="stages, payload, fairing")
+    launch_site: LaunchSite = Field(default_factory=LaunchSite, description="the pad")
+    initial_state: InitialState = Field(default_factory=InitialState, description=(
+        "start of the flight"))
+    target: Target = Field(description="the orbit to reach")
+    environment: Environment = Field(default_factory=Environment, description=(
+        "planet, gravity, atmosphere, aerodynamics"))
+    plan: Plan = Field(description="the phases")
+    objective: Objective = Field("min_propellant", description=(
+        "'min_propellant', 'min_gross_mass' or 'max_payload'"))
+    path_constraints: PathConstraints = Field(default_factory=PathConstraints, description=(
+        "limits held at every node"))
+
+    @model_validator(mode="after")
+    def _cross_checks(self):
+        checks.plan_against_vehicle(self)
+        checks.start_and_site(self)
+        checks.objective_has_freedom(self)
+        checks.reachable(self)
+        return self
+
+    @property
+    def planet(self):
+        return self.environment.planet.planet
+
+    @property
+    def in_flight(self) -> bool:
+        return self.initial_state.kind == "in_flight"
+
+    def flying_stage(self, i: int):
+        """The stage ascent phase ``i`` flies with: its own, else (a coast) the next stage to
+        burn, else the last one burned."""
+        phases = self.plan.phases
+        for p in list(phases[i:]) + list(reversed(phases[:i])):
+            if p.stage is not None:
+                return self.vehicle.stage(p.stage)
+        raise ValueError("the plan burns no stage")
+
+    def drops(self) -> tuple[Drop, ...]:
+        """Where masses leave the vehicle along the ascent chain.
+
+        A stage separates at the end of its last burning phase when a later phase burns
+        another stage (the last stage to burn stays on: it is in the final mass); the fairing
+        at the end of the phase whose end is 'fairing'.
+        """
+        phases = self.plan.phases
+        last_burn = {}
+        for i, p in enumerate(phases):
+            if p.stage is not None:
+                last_burn[p.stage] = i
+        final_stage = max(last_burn, key=last_burn.get)
+        out = []
+        for i, p in enumerate(phases[:-1]):
+            stages = tuple(s for s, j in last_burn.items() if j == i and s != final_stage)
+            fairing = p.end == "fairing"
+            if stages or fairing:
+                out.append(Drop(i, stages, fairing))
+        return tuple(out)
+
+    def ideal_delta_v(self) -> float:
+        """Largest ideal (rocket-equation) delta-v of all stages [m/s]: at the propellant
+        loads, or at their upper bounds when free (infinite for a free load without one)."""
+        v = self.vehicle
+        above = v.payload_mass_kg + (v.fairing.mass_kg if v.fairing else 0.0)
+        total = 0.0
+        for stage in reversed(v.stages):
+            load = stage.propellant_mass_kg
+            if stage.propellant_mass_free:
+                load = stage.propellant_bounds[1]
+                if load is None:
+                    return math.inf
+            mf = above + stage.dry_mass_kg
+            total += G0 * stage.engine.isp_vacuum_s * math.log((mf + load) / mf)
+            above = mf + load
+        return total
+
+    def required_delta_v(self) -> float:
+        """Delta-v to reach the target's perigee state from the pad with no losses [m/s].
+
+        The inertial insertion speed raised by the climb to the insertion radius (energy:
+        v_eq^2 = v_p^2 + 2 mu (1 / R - 1 / r_p)), less the pad's rotation speed; for a
+        transfer with a circularization burn, plus that burn at the apogee.
+        """
+        pl = self.planet
+        t = self.target
+        ins = t.insertion(pl)
+        v_inertial = ins["speed"] + pl.rotation_rate * ins["radius"]
+        climb = v_inertial ** 2 + 2.0 * pl.mu * (1.0 / pl.radius - 1.0 / ins["radius"])
+        dv = math.sqrt(climb) - pl.rotation_rate * pl.radius
+        if any(p.end == "transfer" for p in self.plan.phases):
+            apo = t.insertion(pl, "apogee")
+            v_apo = apo["speed"] + pl.rotation_rate * apo["radius"]
+            dv += math.sqrt(pl.mu / apo["radius"]) - v_apo
+        return dv

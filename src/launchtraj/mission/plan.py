@@ -1,0 +1,165 @@
+"""The flight plan: the ordered phases of the ascent, and branches after a separation.
+
+The plan is the only place that knows phase names, which stage burns where, how each phase
+ends and how many dimensions the flight has; the trajectory builder, the initial guess, the
+results, the plots and the simulate check iterate over it.
+
+A plan is a graph: ``phases`` is the ascent chain (its last phase ends on the target orbit);
+each entry of ``branches`` is a second chain that leaves the end of one ascent phase with the
+stage that separates there (stage recovery). Dymos links any two phases by name, so a branch is
+two linkages leaving the same phase end.
+"""
+
+from __future__ import annotations
+
+from typing import Literal
+
+from pydantic import Field, model_validator
+
+from launchtraj.mission.base import Section
+from launchtraj.mission.design import LAW_PARAMETERS, DesignValue
+
+PhaseKind = Literal["vertical_liftoff", "linear_pitch_over", "exponential_decay",
+                    "gravity_turn", "bilinear_tangent", "free_control", "coast"]
+EndKind = Literal["law", "altitude", "burnout", "duration", "free", "fairing", "apoapsis",
+                  "transfer", "orbit"]
+
+END_EVENTS = {
+    "law": "the guidance law's own end: the lift-off altitude h_lo (vertical lift-off) or the "
+           "law's duration (pitch-over, decay), design parameters",
+    "altitude": "the altitude end_altitude_m (the seed's gravity turn ends at 50 km)",
+    "burnout": "the burning stage's propellant load is used up (separation follows when a "
+               "later phase burns another stage)",
+    "duration": "a fixed duration duration_s",
+    "free": "a free duration, set by the conditions of the later phases",
+    "fairing": "the fairing jettison condition of vehicle.fairing; its mass is dropped",
+    "apoapsis": "the flight-path angle is zero (a coast to the apoapsis)",
+    "transfer": "insertion at the perigee of the target's transfer orbit (perigee_apogee)",
+    "orbit": "the target orbit (the last ascent phase)",
+}
+"""End event -> what it means (docs/config.md)."""
+
+DEFAULT_SEGMENTS = {"vertical_liftoff": 3, "linear_pitch_over": 4, "exponential_decay": 6,
+                    "gravity_turn": 6, "bilinear_tangent": 10, "free_control": 20, "coast": 6}
+"""Coarse default grid per phase kind (order 3): the long bilinear tangent phase gets most."""
+
+DEFAULT_CLUSTER = {"linear_pitch_over": 2.0, "exponential_decay": 2.0, "gravity_turn": 1.5}
+"""Kinds whose segments crowd towards the phase start (``phases.common.clustered_segment_ends``):
+right after lift-off the flight-path angle turns fastest."""
+
+
+class PhaseSpec(Section):
+    """One phase: its guidance law (kind), the stage that burns, its end event and grid."""
+
+    name: str = Field(min_length=1, description="phase name (unique in the plan)")
+    kind: PhaseKind = Field(description="guidance law, free control or coast")
+    stage: str | None = Field(None, description="the stage that burns (none for a coast)")
+    end: EndKind = Field(description="how the phase ends (END_EVENTS)")
+    end_altitude_m: float | None = Field(None, gt=0.0, description="altitude of end = altitude")
+    duration_s: float | None = Field(None, gt=0.0, description=(
+        "duration of end = duration; for other ends a starting value"))
+    throttle: Literal["full", "free"] = Field("full", description=(
+        "free_control: 'free' makes the throttle a control in [throttle_min, 1]"))
+    segments: int | None = Field(None, ge=1, description="grid segments (default by kind)")
+    cluster: float | None = Field(None, ge=1.0, description=(
+        "segment crowding towards the start (1: uniform; default by kind)"))
+    design: dict[str, DesignValue] = Field(default_factory=dict, description=(
+        "starting values and bounds of the law's design parameters"))
+
+    @model_validator(mode="after")
+    def _consistent(self):
+        allowed = LAW_PARAMETERS[self.kind]
+        extra = sorted(set(self.design) - set(allowed))
+        if extra:
+            raise ValueError(f"design: {extra} are not parameters of a {self.kind} phase "
+                             f"(it has {list(allowed) or 'none'})")
+        if self.kind == "coast" and self.stage is not None:
+            raise ValueError("a coast phase burns no stage: remove stage")
+        if self.kind != "coast" and self.stage is None:
+            raise ValueError(f"a {self.kind} phase needs the stage that burns")
+        if self.end == "altitude" and self.end_altitude_m is None:
+            raise ValueError("end = 'altitude' needs end_altitude_m")
+        if self.end == "duration" and self.duration_s is None:
+            raise ValueError("end = 'duration' needs duration_s")
+        if self.end == "law" and self.kind not in ("vertical_liftoff", "linear_pitch_over",
+                                                   "exponential_decay"):
+            raise ValueError(f"end = 'law' only ends a law with its own end (vertical lift-off, "
+                             f"pitch-over, decay), not {self.kind}")
+        if self.kind in ("vertical_liftoff", "linear_pitch_over", "exponential_decay") and \
+                self.end != "law":
+            raise ValueError(f"a {self.kind} phase ends by its law: end = 'law'")
+        if self.end == "burnout" and self.kind == "coast":
+            raise ValueError("a coast burns nothing: it cannot end at burnout")
+        if self.throttle == "free" and self.kind != "free_control":
+            raise ValueError("throttle = 'free' needs kind = 'free_control' (the guidance laws "
+                             "fly at full throttle)")
+        return self
+
+    @property
+    def num_segments(self) -> int:
+        return self.segments or DEFAULT_SEGMENTS[self.kind]
+
+    @property
+    def segment_cluster(self) -> float:
+        return self.cluster or DEFAULT_CLUSTER.get(self.kind, 1.0)
+
+
+class Branch(Section):
+    """A chain of phases flown by a stage after it separates (stage recovery)."""
+
+    name: str = Field(min_length=1, description="branch name")
+    after: str = Field(description="the ascent phase at whose end the branch starts")
+    stage: str = Field(description="the stage that separates there and flies the branch")
+    phases: list[PhaseSpec] = Field(min_length=1, description="the branch's phases")
+
+
+class Plan(Section):
+    """The ascent chain and the branches."""
+
+    dimensions: Literal[2] = Field(2, description="2: planar flight over the equator")
+    phases: list[PhaseSpec] = Field(min_length=1, description="ascent phases in order")
+    branches: list[Branch] = Field(default_factory=list, description="chains after a separation")
+
+    @model_validator(mode="after")
+    def _chain(self):
+        names = [p.name for p in self.phases] + [p.name for b in self.branches
+                                                 for p in b.phases]
+        dup = sorted({n for n in names if names.count(n) > 1})
+        if dup:
+            raise ValueError(f"phase names must be unique, repeated: {dup}")
+        kinds = [p.kind for p in self.phases]
+        for i, p in enumerate(self.phases):
+            if p.kind == "vertical_liftoff" and i != 0:
+                raise ValueError(f"phases.{i}: the vertical lift-off can only be the first phase")
+            if p.kind == "linear_pitch_over" and (i == 0 or kinds[i - 1] != "vertical_liftoff"):
+                raise ValueError(f"phases.{i}: the linear pitch-over follows the vertical "
+                                 "lift-off (it starts at 90 deg)")
+            if p.kind == "exponential_decay" and (i == 0 or kinds[i - 1] != "linear_pitch_over"):
+                raise ValueError(f"phases.{i}: the exponential decay follows the linear "
+                                 "pitch-over (it decays the pitch-over angle)")
+            if p.end == "orbit" and i != len(self.phases) - 1:
+                raise ValueError(f"phases.{i}: end = 'orbit' is the last ascent phase's end")
+        if self.phases[-1].end != "orbit":
+            raise ValueError(f"the last ascent phase ({self.phases[-1].name!r}) must end on "
+                             "the target: end = 'orbit'")
+        ascent = [p.name for p in self.phases]
+        for b in self.branches:
+            if b.after not in ascent[:-1]:
+                raise ValueError(f"branch {b.name!r}: after = {b.after!r} is not an ascent "
+                                 f"phase before the last (one of {ascent[:-1]})")
+        return self
+
+    def phase(self, name: str) -> PhaseSpec:
+        for p in self.phases:
+            if p.name == name:
+                return p
+        raise KeyError(f"no phase named {name!r} in the plan")
+
+    @property
+    def names(self) -> tuple[str, ...]:
+        """Ascent phase names in flight order."""
+        return tuple(p.name for p in self.phases)
+
+    def phases_of(self, stage: str) -> tuple[PhaseSpec, ...]:
+        """The ascent phases in which ``stage`` burns, in order."""
+        return tuple(p for p in self.phases if p.stage == stage)

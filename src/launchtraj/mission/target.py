@@ -1,0 +1,119 @@
+"""Launch site, start of the flight, target orbit, objective and path constraints."""
+
+from __future__ import annotations
+
+import math
+from typing import Literal
+
+from pydantic import Field, model_validator
+
+from launchtraj.mission.base import Section
+
+MIN_ORBIT_ALTITUDE_M = 80.0e3
+"""Lowest target (perigee) altitude [m]: below about 80 km drag decays any orbit at once."""
+
+
+class LaunchSite(Section):
+    """The pad. The planar (2D) model flies over the equator due east."""
+
+    latitude_deg: float = Field(0.0, ge=-90.0, le=90.0, description="geodetic latitude")
+    longitude_deg: float = Field(0.0, ge=-180.0, le=360.0, description="longitude")
+    altitude_m: float = Field(0.0, description="pad altitude above the reference sphere")
+
+
+class InitialState(Section):
+    """Where the flight starts: at rest on the pad, or in flight (a benchmark start)."""
+
+    kind: Literal["pad", "in_flight"] = Field("pad", description="'pad' or 'in_flight'")
+    altitude_m: float | None = Field(None, ge=0.0, description="in flight: altitude")
+    speed_m_s: float | None = Field(None, gt=0.0, description=(
+        "in flight: speed relative to the rotating planet (> 0: the EOM divide by it)"))
+    flight_path_angle_deg: float | None = Field(None, ge=-90.0, le=90.0, description=(
+        "in flight: flight-path angle"))
+
+    @model_validator(mode="after")
+    def _complete(self):
+        keys = ("altitude_m", "speed_m_s", "flight_path_angle_deg")
+        given = [k for k in keys if getattr(self, k) is not None]
+        if self.kind == "in_flight" and len(given) != 3:
+            raise ValueError(f"kind = 'in_flight' needs {list(keys)}")
+        if self.kind == "pad" and given:
+            raise ValueError(f"kind = 'pad' starts at rest: remove {given}")
+        return self
+
+
+class Target(Section):
+    """The orbit the ascent ends on (osculating, at insertion)."""
+
+    kind: Literal["circular", "perigee_apogee"] = Field("circular", description=(
+        "'circular' (altitude_m) or 'perigee_apogee' (insertion at the perigee)"))
+    altitude_m: float | None = Field(None, description="circular orbit altitude")
+    perigee_altitude_m: float | None = Field(None, description="perigee altitude")
+    apogee_altitude_m: float | None = Field(None, description="apogee altitude")
+
+    @model_validator(mode="after")
+    def _complete(self):
+        if self.kind == "circular":
+            if self.altitude_m is None:
+                raise ValueError("kind = 'circular' needs altitude_m")
+            if self.perigee_altitude_m is not None or self.apogee_altitude_m is not None:
+                raise ValueError("kind = 'circular' takes altitude_m only")
+        else:
+            if self.perigee_altitude_m is None or self.apogee_altitude_m is None:
+                raise ValueError("kind = 'perigee_apogee' needs perigee_altitude_m and "
+                                 "apogee_altitude_m")
+            if self.altitude_m is not None:
+                raise ValueError("kind = 'perigee_apogee' takes perigee_altitude_m and "
+                                 "apogee_altitude_m, not altitude_m")
+            if self.apogee_altitude_m < self.perigee_altitude_m:
+                raise ValueError(f"apogee_altitude_m ({self.apogee_altitude_m}) is below "
+                                 f"perigee_altitude_m ({self.perigee_altitude_m})")
+        if self.perigee_altitude < MIN_ORBIT_ALTITUDE_M:
+            raise ValueError(f"target altitude {self.perigee_altitude:g} m is below "
+                             f"{MIN_ORBIT_ALTITUDE_M:g} m, where drag decays any orbit")
+        return self
+
+    @property
+    def perigee_altitude(self) -> float:
+        return self.altitude_m if self.kind == "circular" else self.perigee_altitude_m
+
+    @property
+    def apogee_altitude(self) -> float:
+        return self.altitude_m if self.kind == "circular" else self.apogee_altitude_m
+
+    def insertion(self, planet, which: str = "perigee") -> dict:
+        """Radius [m], speed relative to the rotating planet [m/s] and flight-path angle [rad]
+        at the perigee (or apogee) of the target, flown eastward over the equator.
+
+        Vis-viva v^2 = mu (2 / r - 1 / a); the relative speed subtracts the planet's rotation
+        at that radius, w r (the seed's table 3 subtracts w R, 14.5 m/s too fast at 200 km).
+        """
+        r_p = planet.radius + self.perigee_altitude
+        r_a = planet.radius + self.apogee_altitude
+        r = r_p if which == "perigee" else r_a
+        a = 0.5 * (r_p + r_a)
+        v = math.sqrt(planet.mu * (2.0 / r - 1.0 / a))
+        return {"radius": r, "speed": v - planet.rotation_rate * r, "flight_path_angle": 0.0}
+
+    def circular_at_apogee(self) -> Target:
+        """The circular orbit at this target's apogee (after a circularization burn)."""
+        return Target(kind="circular", altitude_m=self.apogee_altitude)
+
+
+class PathConstraints(Section):
+    """Limits held at every node of every phase (none by default)."""
+
+    max_dynamic_pressure_pa: float | None = Field(None, gt=0.0, description=(
+        "largest dynamic pressure"))
+    max_q_alpha_pa_deg: float | None = Field(None, gt=0.0, description=(
+        "largest |dynamic pressure x angle of attack|"))
+    max_axial_acceleration_g: float | None = Field(None, gt=0.0, description=(
+        "largest axial acceleration (thrust - drag) / mass, in g0"))
+
+
+Objective = Literal["min_propellant", "min_gross_mass", "max_payload"]
+OBJECTIVES = {
+    "min_propellant": "minimum propellant loaded (free propellant loads, payload fixed)",
+    "min_gross_mass": "minimum gross lift-off mass (free propellant loads, payload fixed)",
+    "max_payload": "maximum payload mass (payload free)",
+}

@@ -1,0 +1,138 @@
+"""A mission's trajectory as an OpenMDAO group: the MDAO face of launchtraj.
+
+``MissionTrajectoryGroup(mission=...)`` holds the linked Dymos trajectory of the mission
+(``trajectory.builder``), its mass budget (``trajectory.mass_budget``) and the final-state and
+path figures (``trajectory.outputs``), and exposes the vehicle as promoted inputs with units,
+so a sizing model can connect to them:
+
+- per stage ``<stage>:isp`` [s], ``<stage>:mass_flow_max`` [kg/s], ``<stage>:nozzle_exit_area``
+  [m**2], ``<stage>:engine_count``, ``<stage>:reference_area`` [m**2],
+  ``<stage>:drag_coefficient_scale``, ``<stage>:dry_mass`` [kg], ``<stage>:propellant_mass``
+  [kg];
+- ``payload_mass`` [kg], and ``fairing_mass`` [kg] with a fairing.
+
+Outputs: ``gross_liftoff_mass``, ``total_propellant_mass``, ``delivered_payload_mass``,
+``<stage>:propellant_used`` and ``<stage>:propellant_margin`` [kg], ``final_altitude`` [m],
+``final_speed`` [m/s], ``final_flight_path_angle`` [rad], ``max_dynamic_pressure`` [Pa] (KS).
+Inside, the group declares the trajectory's constraints (collocation defects, linkages, ends,
+target, path limits) and the mass budget's: lift-off mass = the sum of the inputs, mass
+continuity with every drop, propellant margin = 0 at burnout (and for every free load when
+the objective is a mass: a free load left unburned is never optimal) or >= 0.
+
+``design_variables=True`` also makes the mission's free vehicle quantities design variables
+(free propellant loads within their bounds; the payload for 'max_payload') and adds the
+mission's objective; an outer sizing problem that owns them sets it False and declares its own.
+"""
+
+from __future__ import annotations
+
+import openmdao.api as om
+
+from launchtraj.phases.common import VEHICLE_PARAMETERS
+from launchtraj.shooting.flight import propagate_mission
+from launchtraj.trajectory.builder import build_trajectory, stage_parameter
+from launchtraj.trajectory.mass_budget import MassBudgetComp, stage_input
+from launchtraj.trajectory.outputs import FlightFiguresComp, timeseries_length
+
+OBJECTIVES = {"min_propellant": ("total_propellant_mass", 1.0e5),
+              "min_gross_mass": ("gross_liftoff_mass", 1.0e5),
+              "max_payload": ("delivered_payload_mass", -1.0e4)}
+"""Objective -> (output, ref): a negative ref maximizes."""
+
+
+class MissionTrajectoryGroup(om.Group):
+    """The trajectory of a ``launchtraj.mission.Mission`` (module docstring).
+
+    After setup: ``mission``, ``flight`` (the propagation that scales the phases and seeds the
+    guess), ``traj``.
+    """
+
+    def initialize(self):
+        self.options.declare("mission", desc="launchtraj.mission.Mission")
+        self.options.declare("transcription", default="radau")
+        self.options.declare("order", default=3, types=int)
+        self.options.declare("segments_factor", default=1.0, types=(int, float))
+        self.options.declare("design_variables", default=True, types=bool)
+        self.options.declare("flight", default=None, allow_none=True,
+                             desc="a MissionFlight to scale from (None: propagate)")
+
+    def setup(self):
+        m = self.options["mission"]
+        self.mission = m
+        self.flight = self.options["flight"] or propagate_mission(m)
+        traj = build_trajectory(m, self.flight, self.options["transcription"],
+                                self.options["order"], self.options["segments_factor"])
+        self.traj = traj
+        stages = [s.name for s in m.vehicle.stages]
+        promotes = [(f"parameters:{stage_parameter(s, q)}", stage_input(s, q))
+                    for s in stages for q in VEHICLE_PARAMETERS]
+        self.add_subsystem("traj", traj, promotes_inputs=promotes)
+        names = list(m.plan.names)
+        burns = {s: [p.name for p in m.plan.phases_of(s)] for s in stages}
+        drops = [(d.after, d.stages, d.fairing) for d in m.drops()]
+        fairing = m.vehicle.fairing is not None
+        self.add_subsystem("mass_budget", MassBudgetComp(phases=names, burns=burns, drops=drops,
+                                                         fairing=fairing),
+                           promotes_inputs=["*:dry_mass", "*:propellant_mass", "payload_mass",
+                                            *(["fairing_mass"] if fairing else [])],
+                           promotes_outputs=["*"])
+        for p in names:
+            ts = f"traj.{p}.timeseries.mass"
+            end = timeseries_length(traj, p) - 1
+            # positive src_indices: OpenMDAO 3.45 drops the chain rule through a negative one
+            # under an assembled DirectSolver
+            self.connect(ts, f"mass_budget.initial_mass:{p}", src_indices=[0],
+                         flat_src_indices=True)
+            self.connect(ts, f"mass_budget.final_mass:{p}", src_indices=[end],
+                         flat_src_indices=True)
+        self.add_subsystem("figures", FlightFiguresComp(
+            planet_radius=float(m.planet.radius), phases=names),
+            promotes_outputs=["*"])
+        last = names[-1]
+        end = timeseries_length(traj, last) - 1
+        for src in ("radius", "speed", "flight_path_angle"):
+            self.connect(f"traj.{last}.timeseries.{src}", f"figures.final_{src}",
+                         src_indices=[end], flat_src_indices=True)
+        for p in names:
+            self.connect(f"traj.{p}.timeseries.dynamic_pressure", f"figures.q:{p}")
+        self._mass_constraints(m, burns)
+        self._defaults(m)
+        if self.options["design_variables"]:
+            self._design_variables(m)
+
+    def _mass_constraints(self, m, burns):
+        self.add_constraint("liftoff_mass_error", equals=0.0, ref=1.0e3)
+        for d in m.drops():
+            self.add_constraint(f"drop_error:{d.after}", equals=0.0, ref=1.0e3)
+        objective_is_mass = m.objective in ("min_propellant", "min_gross_mass")
+        for s in burns:
+            stage = m.vehicle.stage(s)
+            last = m.plan.phases_of(s)[-1]
+            if last.end == "burnout" or (objective_is_mass and stage.propellant_mass_free):
+                self.add_constraint(f"{s}:propellant_margin", equals=0.0, ref=1.0e3)
+            else:
+                self.add_constraint(f"{s}:propellant_margin", lower=0.0, ref=1.0e3)
+
+    def _defaults(self, m):
+        for stage in m.vehicle.stages:
+            values = stage.ode_values()
+            for q, units in VEHICLE_PARAMETERS.items():
+                self.set_input_defaults(stage_input(stage.name, q), val=values[q], units=units)
+            self.set_input_defaults(stage_input(stage.name, "dry_mass"), val=stage.dry_mass_kg,
+                                    units="kg")
+            self.set_input_defaults(stage_input(stage.name, "propellant_mass"),
+                                    val=stage.propellant_mass_kg, units="kg")
+        self.set_input_defaults("payload_mass", val=m.vehicle.payload_mass_kg, units="kg")
+        if m.vehicle.fairing is not None:
+            self.set_input_defaults("fairing_mass", val=m.vehicle.fairing.mass_kg, units="kg")
+
+    def _design_variables(self, m):
+        for stage in m.vehicle.stages:
+            if stage.propellant_mass_free:
+                lo, hi = stage.propellant_bounds
+                self.add_design_var(stage_input(stage.name, "propellant_mass"), lower=lo,
+                                    upper=hi, ref=1.0e5, units="kg")
+        if m.objective == "max_payload":
+            self.add_design_var("payload_mass", lower=0.0, ref=1.0e4, units="kg")
+        output, ref = OBJECTIVES[m.objective]
+        self.add_objective(output, ref=ref)

@@ -1,0 +1,58 @@
+"""The automatic initial guess: the propagated plan interpolated onto every phase's nodes.
+
+Every phase gets its start time and duration from the propagated phase, its states at its own
+nodes from solve_ivp's dense output (``phase.set_state_val(..., time_vals=node times)``, whose
+interpolation onto the state input nodes is then exact), its free controls at the node times
+(pitch from the propagated laws, throttle 1, clipped to the control bounds) and the guidance
+design parameters the propagation flew. Vehicle inputs are never touched: the model keeps the
+values it has (the defaults, or whatever a connected sizing model feeds).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from launchtraj.trajectory.builder import phase_states
+
+_ROW = {"radius": 0, "longitude": 1, "speed": 2, "flight_path_angle": 3, "mass": 4}
+
+
+def node_times(phase, t_initial: float, duration: float) -> np.ndarray:
+    """Times of all of a set-up phase's nodes (unique, ascending) for a given time span."""
+    ptau = phase.options["transcription"].grid_data.node_ptau
+    return np.unique(t_initial + 0.5 * (ptau + 1.0) * duration)
+
+
+def _set_control(phase, name, values, t):
+    phase.set_control_val(name, values, time_vals=t)
+    # the interpolation can put a value one rounding error past a bound (throttle 1), which
+    # OpenMDAO reports as an infeasible initial design
+    lower, upper = (phase.control_options[name][k] for k in ("lower", "upper"))
+    if lower is not None or upper is not None:
+        path = f"controls:{name}"
+        phase.set_val(path, np.clip(phase.get_val(path), lower, upper))
+
+
+def set_flight_guess(traj, mission, flight) -> None:
+    """Set every ascent phase of ``traj`` from ``flight`` (call after ``prob.setup()``)."""
+    for spec in mission.plan.phases:
+        phase = traj.phases._get_subsystem(spec.name)
+        flown = flight.phases[spec.name]
+        t0, t1 = flown.t_start, flown.t_end
+        phase.set_time_val(initial=t0, duration=max(t1 - t0, 1e-3), units="s")
+        t = node_times(phase, t0, max(t1 - t0, 1e-3))
+        y = flown.state(t)
+        for name in phase_states(spec):
+            phase.set_state_val(name, y[_ROW[name]], time_vals=t)
+        if spec.kind == "free_control":
+            _set_control(phase, "pitch", flown.pitch(t), t)
+            if spec.throttle == "free":
+                _set_control(phase, "throttle", np.ones_like(t), t)
+        params = flown.params
+        if spec.kind == "vertical_liftoff":
+            phase.set_parameter_val("liftoff_altitude", params["liftoff_altitude"])
+        if spec.kind == "bilinear_tangent":
+            for name in ("xi", "pitch_initial", "pitch_final"):
+                phase.set_parameter_val(name, params[name])
+        if spec.kind == "linear_pitch_over":
+            traj.set_parameter_val("delta_theta_lpo", params["delta_theta_lpo"])

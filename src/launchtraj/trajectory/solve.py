@@ -1,0 +1,170 @@
+"""Build, solve and verify a mission: ``build_problem(mission)`` and ``solve(mission)``.
+
+``solve`` builds the ``MissionTrajectoryGroup``, sets the automatic guess (the propagated
+plan), runs IPOPT with the sparse total jacobian, re-integrates the optimum (``verify``) and
+returns the honest figures, iterating over the plan: nothing here names a phase or a stage.
+"""
+
+from __future__ import annotations
+
+import os
+import time
+import warnings
+
+import numpy as np
+import openmdao.api as om
+
+from launchtraj.solvers import make_driver, settings
+from launchtraj.trajectory.group import OBJECTIVES, MissionTrajectoryGroup
+from launchtraj.trajectory.guess import set_flight_guess
+
+CONVERGED_TOLERANCES = {"radius": 1.0, "speed": 1.0e-2, "flight_path_angle": 1.0e-5}
+"""Final-state errors [m, m/s, rad] within which a successful run counts as converged."""
+
+
+def build_problem(mission, transcription="radau", order: int = 3,
+                  segments_factor: float = 1.0, optimizer: str = "ipopt",
+                  driver_options: dict | None = None,
+                  recorder: str | os.PathLike | None = None, print_level: int = 0):
+    """Problem whose model is the mission's ``MissionTrajectoryGroup``, an IPOPT driver with
+    the total coloring, and the automatic initial guess. Returns ``(prob, group)``."""
+    t0 = time.perf_counter()
+    group = MissionTrajectoryGroup(mission=mission, transcription=transcription, order=order,
+                                   segments_factor=segments_factor)
+    prob = om.Problem(model=group, reports=False)
+    prob.driver = make_driver(optimizer, **settings.driver_options(optimizer, print_level,
+                                                                   driver_options))
+    # One full jacobian gives the total sparsity (OpenMDAO randomizes the sub-jacobians).
+    prob.driver.declare_coloring(num_full_jacs=1, show_summary=print_level > 0)
+    if recorder is not None:
+        prob.recorder_path = settings.add_recorder(prob.driver, recorder)
+    # Forward mode: the total coloring is then a column coloring only (docs/solvers.md).
+    prob.setup(mode="fwd")
+    set_flight_guess(group.traj, mission, group.flight)
+    with warnings.catch_warnings():
+        warnings.filterwarnings("ignore", message="Inefficient choice of derivative mode",
+                                category=om.DerivativesWarning)
+        prob.final_setup()
+    prob.guess_info = {"kind": "propagation" if group.flight.ok else
+                       f"propagation (incomplete: {group.flight.failure})",
+                       "time": time.perf_counter() - t0}
+    return prob, group
+
+
+def _val(prob, path, index=None):
+    v = np.ravel(prob.get_val(path))
+    return float(v[0] if index is None else v[index])
+
+
+def phase_table(prob, mission, prefix: str = "traj") -> dict:
+    """Per ascent phase: start/end time, start/end state (every state it has), its stage."""
+    from launchtraj.trajectory.builder import phase_states
+
+    out = {}
+    for spec in mission.plan.phases:
+        ts = f"{prefix}.{spec.name}.timeseries"
+        row = {"stage": spec.stage, "kind": spec.kind, "end": spec.end,
+               "t_start": _val(prob, f"{ts}.time", 0), "t_end": _val(prob, f"{ts}.time", -1)}
+        for state in phase_states(spec):
+            row[f"{state}_start"] = _val(prob, f"{ts}.{state}", 0)
+            row[f"{state}_end"] = _val(prob, f"{ts}.{state}", -1)
+        out[spec.name] = row
+    return out
+
+
+def _series_max(prob, mission, name, absolute=False):
+    values = []
+    for spec in mission.plan.phases:
+        path = f"traj.{spec.name}.timeseries.{name}"
+        try:
+            v = np.ravel(prob.get_val(path))
+        except KeyError:
+            continue
+        values.append(np.abs(v) if absolute else v)
+    return float(np.max(np.concatenate(values))) if values else None
+
+
+def solve(mission, transcription="radau", order: int = 3, segments_factor: float = 1.0,
+          optimizer: str = "ipopt", driver_options: dict | None = None,
+          recorder: str | os.PathLike | None = None, print_level: int = 0,
+          verify: bool = True) -> dict:
+    """Solve ``mission``; return the figures (keys below), never raising on a failed run.
+
+    ``converged`` (optimizer success, the final state within ``CONVERGED_TOLERANCES`` of the
+    target and every constraint within ``CONVERGED_CONSTRAINT_VIOLATION``), ``success``,
+    ``ipopt_status``, ``ipopt_message``, ``ipopt_iterations``, ``wall_time`` (the driver),
+    ``objective`` (name, value), ``gross_liftoff_mass``, ``payload_mass``,
+    ``propellant`` ({stage: {load, used, margin}}), ``final``, ``final_errors``, ``orbit``,
+    ``phases`` (``phase_table``), ``drops`` (every drop and its mass), ``max_dynamic_pressure``,
+    ``max_axial_acceleration``, ``max_q_alpha`` (nodal maxima), ``constraint_violation``,
+    ``num_nodes``, ``derivatives``, ``guess``, ``verification`` (``verify.verify_flight``, None
+    when not asked or the run failed), ``prob``, ``group``.
+    """
+    from launchtraj.trajectory import verify as verification
+
+    prob, group = build_problem(mission, transcription, order, segments_factor, optimizer,
+                                driver_options, recorder, print_level)
+    t0 = time.perf_counter()
+    result = prob.run_driver()
+    wall = time.perf_counter() - t0
+    drv = prob.driver
+    success = bool(result.success) if hasattr(result, "success") else not result
+    phases = phase_table(prob, mission)
+    last = phases[mission.plan.names[-1]]
+    final = {k[:-4]: v for k, v in last.items() if k.endswith("_end")}
+    target = mission.target
+    if any(p.end == "transfer" for p in mission.plan.phases):
+        target = target.circular_at_apogee()
+    ins = target.insertion(mission.planet)
+    errors = {k: final[k] - ins[k] for k in CONVERGED_TOLERANCES}
+    within = all(abs(errors[k]) <= tol for k, tol in CONVERGED_TOLERANCES.items())
+    violation = settings.constraint_violation(drv)
+    stages = [s.name for s in mission.vehicle.stages]
+    propellant = {s: {"load": _val(prob, f"{s}:propellant_mass"),
+                      "used": _val(prob, f"{s}:propellant_used"),
+                      "margin": _val(prob, f"{s}:propellant_margin")} for s in stages}
+    name, _ = OBJECTIVES[mission.objective]
+    out = {
+        "mission": mission.name, "objective": (mission.objective, _val(prob, name)),
+        "success": success,
+        "converged": success and within and violation <= settings.CONVERGED_CONSTRAINT_VIOLATION,
+        "ipopt_status": getattr(drv, "ipopt_status", None),
+        "ipopt_message": getattr(drv, "ipopt_message", None),
+        "ipopt_iterations": getattr(drv, "ipopt_iterations", None), "wall_time": wall,
+        "gross_liftoff_mass": _val(prob, "gross_liftoff_mass"),
+        "payload_mass": _val(prob, "payload_mass"), "propellant": propellant,
+        "final": final, "final_errors": errors,
+        "orbit": verification.planar_orbit(final, mission.planet), "phases": phases,
+        "drops": _drops(prob, mission),
+        "max_dynamic_pressure": _series_max(prob, mission, "dynamic_pressure"),
+        "max_axial_acceleration": _series_max(prob, mission, "axial_acceleration"),
+        "max_q_alpha": _series_max(prob, mission, "dynamic_pressure_angle_of_attack", True),
+        "constraint_violation": violation,
+        "num_nodes": sum(int(prob.get_val(f"traj.{p}.timeseries.time").shape[0])
+                         for p in mission.plan.names),
+        "derivatives": {"method": getattr(drv, "totals_method", None),
+                        "reason": getattr(drv, "totals_reason", None),
+                        "colors": getattr(drv, "num_colors", None)},
+        "guess": prob.guess_info, "verification": None, "prob": prob, "group": group,
+    }
+    if verify and success:
+        out["verification"] = verification.verify_flight(prob, mission)
+    return out
+
+
+def _drops(prob, mission) -> list[dict]:
+    """Every drop: after which phase, what, and the mass leaving (inputs, SI)."""
+    out = []
+    names = mission.plan.names
+    for d in mission.drops():
+        mass = 0.0
+        for s in d.stages:
+            mass += (_val(prob, f"{s}:dry_mass") + _val(prob, f"{s}:propellant_mass")
+                     - _val(prob, f"{s}:propellant_used"))
+        if d.fairing:
+            mass += _val(prob, "fairing_mass")
+        m_end = _val(prob, f"traj.{names[d.after]}.timeseries.mass", -1)
+        m_next = _val(prob, f"traj.{names[d.after + 1]}.timeseries.mass", 0)
+        out.append({"after": names[d.after], "stages": list(d.stages), "fairing": d.fairing,
+                    "dropped_mass": mass, "mass_step": m_end - m_next})
+    return out

@@ -1,0 +1,110 @@
+"""Verification of a solved mission by explicit integration, phase by phase, on the kernels.
+
+Each ascent phase is re-integrated with ``solve_ivp`` (DOP853) from its collocated initial
+state, with its collocated steering: the guidance law with the optimized parameters and
+duration, or the free controls interpolated in time (cubic splines through the node values),
+and the vehicle quantities the model has. The right-hand sides are the kernel ones of
+``shooting.rhs`` (no OpenMDAO ``run_model`` per call: Dymos ``simulate()`` cost 20 s of a 26 s
+seed solve this way), the same equations the components wrap. Mismatches at each phase end are
+relative to the state's change over the ascent (radius: the target altitude; speed: the
+insertion speed; flight-path angle: 90 deg; mass: the propellant burned; longitude: its final
+value), so a state near zero is not divided by zero.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy.integrate import solve_ivp
+from scipy.interpolate import make_interp_spline
+
+from launchtraj.phases.common import STATES_2D
+from launchtraj.physics import orbit
+from launchtraj.shooting.flight import stage_rhs
+from launchtraj.shooting.rhs import PitchLaw
+
+LAW_OPTIONS = {"exponential_decay": {"decay_rate": 3.0, "normalized": True},
+               "bilinear_tangent": {"amplitude_base": 100.0}}
+"""Keyword options of the laws, as the phase builders set them."""
+
+
+def planar_orbit(final: dict, planet) -> dict:
+    """Osculating orbit of a final 2D state (``physics.orbit.planar``): perigee and apogee
+    altitude [m], eccentricity, semi-major axis [m]."""
+    state = {k: np.array([final[k]]) for k in ("radius", "speed", "flight_path_angle")}
+    elements, _ = orbit.planar(state, False, planet.mu, planet.radius, planet.rotation_rate)
+    return {k: float(elements[k][0]) for k in ("perigee_altitude", "apogee_altitude",
+                                               "eccentricity", "semi_major_axis")}
+
+
+def _series(prob, path):
+    return np.ravel(prob.get_val(path))
+
+
+def _spline(t, values):
+    tu, idx = np.unique(t, return_index=True)
+    k = min(3, tu.size - 1)
+    return make_interp_spline(tu, values[idx], k=k)
+
+
+def _steering(prob, spec, ts, t0, duration):
+    """(pitch(t, fpa), throttle(t) or None) of a 2D phase as collocated."""
+    name = spec.name
+    if spec.kind == "free_control":
+        t = _series(prob, f"{ts}.time")
+        pitch = _spline(t, _series(prob, f"{ts}.pitch"))
+        throttle = None
+        if spec.throttle == "free":
+            throttle = _spline(t, _series(prob, f"{ts}.throttle"))
+        return (lambda tt, phi: np.atleast_1d(pitch(tt)) + 0.0 * phi), throttle
+    law = "gravity_turn" if spec.kind == "coast" else spec.kind
+    params = {}
+    if law in ("linear_pitch_over", "exponential_decay"):
+        params["delta_theta_lpo"] = float(_series(prob, "traj.parameter_vals:delta_theta_lpo")[0])
+    if law == "bilinear_tangent":
+        for p in ("xi", "pitch_initial", "pitch_final"):
+            params[p] = float(_series(prob, f"traj.{name}.parameter_vals:{p}")[0])
+    timed = law in ("linear_pitch_over", "exponential_decay", "bilinear_tangent")
+    pl = PitchLaw(law, t0, duration if timed else None, params, LAW_OPTIONS.get(law, {}))
+    return pl.pitch, None
+
+
+def verify_flight(prob, mission, rtol: float = 1e-10) -> dict:
+    """Re-integrate every ascent phase (module docstring). Returns ``worst`` (largest relative
+    mismatch at any phase end), ``per_phase`` ({phase: {state: relative mismatch}}),
+    ``final`` (the last phase's), ``histories`` ({phase: (t, states (5, n))}), ``nfev``."""
+    names = mission.plan.names
+    target = mission.target
+    m0 = float(_series(prob, f"traj.{names[0]}.timeseries.mass")[0])
+    m_f = float(_series(prob, f"traj.{names[-1]}.timeseries.mass")[-1])
+    lon_f = float(_series(prob, f"traj.{names[-1]}.timeseries.longitude")[-1])
+    ins = target.insertion(mission.planet)
+    scale = {"radius": target.apogee_altitude, "speed": ins["speed"],
+             "flight_path_angle": 0.5 * np.pi, "mass": max(m0 - m_f, 1.0),
+             "longitude": max(abs(lon_f), 1e-6)}
+    per_phase, histories, nfev = {}, {}, 0
+    for i, spec in enumerate(mission.plan.phases):
+        ts = f"traj.{spec.name}.timeseries"
+        stage = mission.flying_stage(i)
+        values = {q: float(_series(prob, f"{stage.name}:{q}")[0])
+                  for q in stage.ode_values()}
+        rhs = stage_rhs(mission, values, spec.kind == "coast")
+        t = _series(prob, f"{ts}.time")
+        t0, t1 = float(t[0]), float(t[-1])
+        vertical = spec.kind == "vertical_liftoff"
+        names_here = ("radius", "speed", "mass") if vertical else STATES_2D
+        y0 = np.array([_series(prob, f"{ts}.{s}")[0] for s in names_here])
+        y_end = {s: float(_series(prob, f"{ts}.{s}")[-1]) for s in names_here}
+        if vertical:
+            fun = rhs.vertical
+        else:
+            pitch, throttle = _steering(prob, spec, ts, t0, t1 - t0)
+            fun = rhs.planar_steered(pitch, throttle)
+        res = solve_ivp(fun, (t0, t1), y0, method="DOP853", rtol=rtol, atol=1e-9,
+                        dense_output=False)
+        nfev += res.nfev
+        histories[spec.name] = (res.t, res.y)
+        per_phase[spec.name] = {s: abs(float(res.y[k, -1]) - y_end[s]) / scale[s]
+                                for k, s in enumerate(names_here)}
+    worst = max(max(v.values()) for v in per_phase.values())
+    return {"worst": worst, "per_phase": per_phase, "final": per_phase[names[-1]],
+            "histories": histories, "nfev": nfev}
