@@ -39,7 +39,73 @@ def _print_errors(path, messages):
         print(f"  {m}", file=sys.stderr)
 
 
+def _load_mission(path: str):
+    """(MissionFile, None) or (None, error messages) for a mission-model file."""
+    from launchtraj.config import ConfigError
+    from launchtraj.mission.files import load
+
+    try:
+        return load(path), None
+    except ConfigError as exc:
+        return None, exc.messages
+
+
+def _check_mission(args) -> int:
+    mf, errors = _load_mission(args.config)
+    if errors:
+        _print_errors(args.config, errors)
+        return EXIT_BAD_INPUT
+    m = mf.mission
+    stages = ", ".join(s.name for s in m.vehicle.stages)
+    print(f"OK: {args.config}: mission {m.name!r}, stages {stages}, phases "
+          f"{', '.join(m.plan.names)}, objective {m.objective}")
+    return EXIT_OK
+
+
+def _solve_mission(args) -> int:
+    from launchtraj.trajectory import report
+    from launchtraj.trajectory.solve import solve
+
+    mf, errors = _load_mission(args.config)
+    if errors:
+        _print_errors(args.config, errors)
+        print("nothing written: fix the config and run again", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    out = (Path(args.out) if args.out is not None
+           else Path(args.config).parent / mf.output.directory)
+    problem = _unusable_output_directory(out)
+    if problem:
+        print(f"output directory {out}: {problem}; nothing written", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    for name in (report.SUMMARY_NAME, report.REPORT_NAME, report.PLOT_NAME, report.CASES_NAME):
+        (out / name).unlink(missing_ok=True)
+    st = mf.solver
+    record = mf.output.record if args.record is None else args.record
+    plot = mf.output.plots if args.plots is None else args.plots
+    out.mkdir(parents=True, exist_ok=True)
+    try:
+        res = solve(mf.mission, st.transcription, st.order, st.segments_factor, st.optimizer,
+                    {"max_iter": st.max_iter, "tol": st.tol} if st.optimizer == "ipopt" else
+                    None, recorder=out / report.CASES_NAME if record else None,
+                    print_level=0 if args.quiet else 5, verify=st.verify)
+        summary = report.write(res, mf.mission, out, plot=plot)
+    except Exception:  # noqa: BLE001 - reported, with the traceback, as an internal error
+        traceback.print_exc()
+        print(f"internal error while solving {args.config}", file=sys.stderr)
+        return EXIT_INTERNAL
+    print(report.report_text(summary), end="")
+    print(f"wrote {out}")
+    if not summary["converged"]:
+        print(f'"converged": false: {summary["message"]}', file=sys.stderr)
+        return EXIT_NOT_CONVERGED
+    return EXIT_OK
+
+
 def cmd_check(args) -> int:
+    from launchtraj.mission.files import is_mission_file
+
+    if is_mission_file(args.config):
+        return _check_mission(args)
     prepared, errors = _prepare(args.config)
     if errors:
         _print_errors(args.config, errors)
@@ -67,7 +133,14 @@ def _unusable_output_directory(out: Path) -> str:
 
 def cmd_solve(args) -> int:
     from launchtraj import results
+    from launchtraj.mission.files import is_mission_file
 
+    if is_mission_file(args.config):
+        if args.out is not None and _unusable_output_directory(Path(args.out)):
+            print(f"--out {args.out}: {_unusable_output_directory(Path(args.out))}; nothing "
+                  "written", file=sys.stderr)
+            return EXIT_BAD_INPUT
+        return _solve_mission(args)
     if args.out is not None:
         problem = _unusable_output_directory(Path(args.out))
         if problem:

@@ -1,0 +1,140 @@
+"""The written results of a solved mission: summary.json, report.txt, histories.png.
+
+Everything iterates over the plan. A run that did not converge reads as such everywhere: the
+summary's ``converged`` is false with the optimizer's status, the constraint violation and the
+design variables at their bounds, and the report's first line says NOT CONVERGED and prints no
+orbit as if reached.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+
+from launchtraj import plots
+
+SUMMARY_NAME, REPORT_NAME, PLOT_NAME, CASES_NAME = ("summary.json", "report.txt",
+                                                    "histories.png", "cases.sql")
+
+
+def _clean(value):
+    if isinstance(value, dict):
+        return {str(k): _clean(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_clean(v) for v in value]
+    if isinstance(value, (np.floating, float)):
+        v = float(value)
+        return v if math.isfinite(v) else None
+    if isinstance(value, np.integer):
+        return int(value)
+    return value
+
+
+def desvars_at_bounds(prob, rtol: float = 1e-6) -> list[str]:
+    """Design variables with some entry on a bound (scaled values)."""
+    drv = prob.driver
+    values = drv.get_design_var_values(driver_scaling=True)
+    out = []
+    for name, meta in drv._designvars.items():
+        x = np.ravel(values[name])
+        for bound in ("lower", "upper"):
+            if meta[bound] is None:
+                continue
+            b = np.ravel(meta[bound]).astype(float)
+            if np.all(np.abs(b) < 1e29) and np.any(np.abs(x - b) <= rtol * np.maximum(
+                    1.0, np.abs(b))):
+                out.append(f"{name} ({bound})")
+    return out
+
+
+def summary(result: dict, mission) -> dict:
+    """The JSON summary of ``trajectory.solve.solve``'s result (SI units, angles in deg)."""
+    final = dict(result["final"])
+    final["flight_path_angle_deg"] = math.degrees(final.pop("flight_path_angle"))
+    final["altitude_m"] = final["radius"] - mission.planet.radius
+    ver = result["verification"]
+    return _clean({
+        "mission": mission.name, "converged": result["converged"],
+        "status": result["ipopt_status"], "message": result["ipopt_message"],
+        "iterations": result["ipopt_iterations"], "wall_time_s": result["wall_time"],
+        "objective": {"name": result["objective"][0], "value": result["objective"][1]},
+        "gross_liftoff_mass_kg": result["gross_liftoff_mass"],
+        "payload_mass_kg": result["payload_mass"],
+        "propellant_kg": result["propellant"], "final": final,
+        "final_errors": result["final_errors"], "orbit": result["orbit"],
+        "max_dynamic_pressure_pa": result["max_dynamic_pressure"],
+        "max_axial_acceleration_g": (None if result["max_axial_acceleration"] is None
+                                     else result["max_axial_acceleration"] / 9.80665),
+        "max_q_alpha_pa_deg": (None if result["max_q_alpha"] is None
+                               else math.degrees(result["max_q_alpha"])),
+        "constraint_violation": result["constraint_violation"],
+        "design_variables_at_bounds": desvars_at_bounds(result["prob"]),
+        "phases": result["phases"], "drops": result["drops"],
+        "verification_max_rel_error": None if ver is None else ver["worst"],
+        "verification_per_phase": None if ver is None else ver["per_phase"],
+        "num_nodes": result["num_nodes"], "guess": result["guess"]["kind"],
+        "derivatives": result["derivatives"],
+    })
+
+
+def report_text(s: dict) -> str:
+    """A short table of the summary; a run that did not converge prints no orbit as reached."""
+    lines = [f"mission {s['mission']}: " + ("converged" if s["converged"] else
+                                             "NOT CONVERGED") +
+             f" ({s['message']}, {s['iterations']} iterations, {s['wall_time_s']:.2f} s)"]
+    if not s["converged"]:
+        lines.append(f"  constraint violation {s['constraint_violation']:.3g} (scaled); "
+                     f"design variables at bounds: {s['design_variables_at_bounds'] or 'none'}")
+        lines.append("  the figures below are the optimizer's last iterate, not a solution")
+    o = s["objective"]
+    lines.append(f"  objective {o['name']}: {o['value']:.3f}")
+    lines.append(f"  gross lift-off mass {s['gross_liftoff_mass_kg']:.1f} kg, payload "
+                 f"{s['payload_mass_kg']:.1f} kg")
+    for stage, p in s["propellant_kg"].items():
+        lines.append(f"  stage {stage}: propellant load {p['load']:.1f} kg, burned "
+                     f"{p['used']:.1f} kg")
+    if s["converged"]:
+        orb = s["orbit"]
+        lines.append(f"  orbit {orb['perigee_altitude'] / 1e3:.2f} x "
+                     f"{orb['apogee_altitude'] / 1e3:.2f} km")
+    ver = s["verification_max_rel_error"]
+    lines.append(f"  max dynamic pressure {s['max_dynamic_pressure_pa'] / 1e3:.1f} kPa; "
+                 f"re-integration mismatch {'-' if ver is None else f'{ver:.1e}'}")
+    return "\n".join(lines) + "\n"
+
+
+def history(result: dict, mission) -> dict:
+    """The plotted history: every phase's timeseries, phase ends, separations and jettisons."""
+    names = list(mission.plan.names)
+    hist = plots.collocation_history(result["prob"], names,
+                                     planet_radius=float(mission.planet.radius))
+    events = []
+    for d in result["drops"]:
+        t = result["phases"][d["after"]]["t_end"]
+        what = ", ".join([f"separation {s}" for s in d["stages"]] +
+                         (["fairing"] if d["fairing"] else []))
+        events.append((what, t))
+    hist["events"] = events
+    return hist
+
+
+def write(result: dict, mission, out_dir, plot: bool = True) -> dict:
+    """Write summary.json (last), report.txt and histories.png into ``out_dir``."""
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    s = summary(result, mission)
+    files = {"summary": SUMMARY_NAME, "report": REPORT_NAME, "plots": []}
+    (out / REPORT_NAME).write_text(report_text(s))
+    if plot:
+        title = mission.name + ("" if s["converged"] else " (NOT CONVERGED)")
+        plots.plot_histories({"collocation": history(result, mission)}, out / PLOT_NAME,
+                             title=title)
+        files["plots"] = [PLOT_NAME]
+    s["files"] = files
+    tmp = out / (SUMMARY_NAME + ".tmp")
+    tmp.write_text(json.dumps(s, indent=2))
+    tmp.replace(out / SUMMARY_NAME)
+    return s
