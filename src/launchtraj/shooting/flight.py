@@ -8,14 +8,17 @@ at the starting design values (``launchtraj.mission.design``), until its end eve
 - ``law``: the lift-off altitude h_lo (an event), or the law's duration (pitch-over, decay);
 - ``altitude`` / ``fairing``: the altitude, dynamic pressure or free-molecular heat flux
   0.5 rho v^3 reaching its value (events; the last two falling);
-- ``apoapsis``: the flight-path angle falling through zero; ``transfer``: the osculating
-  apoapsis reaching the target's; ``duration``: the fixed duration;
-- ``burnout``, ``orbit``, ``free`` (without a starting ``duration_s``): the burning stage's
-  propellant exhausted at full throttle.
+- ``apoapsis``: the flight-path angle falling through zero; ``duration``: the fixed one;
+- ``transfer`` / ``orbit``: the osculating semi-major axis reaching the transfer orbit's / the
+  target's (the orbit's energy), or burnout if first;
+- ``burnout``, ``free`` (without a starting ``duration_s``): the burning stage's propellant
+  exhausted at full throttle.
 
 A free-control phase is flown with the seed's laws in sequence (pitch-over and decay at the
 starting design values if it starts vertical, gravity turn to 50 km, then the bilinear tangent
-to its end), so its pitch history is a continuous, flyable guess. At each separation the stage's
+to its end; an upper stage's to ``UPPER_STAGE_FINAL_PITCH``), so its pitch history is a
+continuous, flyable guess. With a separation, the pitch-over angle is chosen automatically
+(``guess_flight``). At each separation the stage's
 dry mass and unburned propellant are dropped; at the fairing end, the fairing.
 The propagation never raises: ``failure`` says where it stopped being meaningful (ground impact,
 an event not reached), and the later phases are then given short stand-still estimates.
@@ -39,6 +42,13 @@ ATOL = np.array([1e-4, 1e-11, 1e-6, 1e-10, 1e-4])
 VERTICAL = 0.5 * math.pi
 FREE_CONTROL_TURN_ALTITUDE = 50.0e3
 """Altitude where a free-control phase's guess leaves the gravity turn (the seed's 50 km)."""
+SEPARATION_FLIGHT_PATH_ANGLE = 30.0
+"""Flight-path angle [deg] at the first stage separation that the guess aims for (about what
+two-stage launchers fly: 25-35 deg at first-stage burnout)."""
+UPPER_STAGE_FINAL_PITCH = -10.0
+"""Final pitch [deg] of the bilinear tangent law a free-control upper-stage phase is guessed
+with (the seed's -36.4 deg suits its single stage, which burns from the ground; an upper stage
+lit near 80 km and 30 deg with it dives into the atmosphere)."""
 PITCH_OVER_SPEED = 46.0
 """Speed [m/s] at which a free-control guess starting near vertical pitches over: the seed
 vehicle's speed at the end of its vertical lift-off (h_lo = 212.8 m)."""
@@ -147,8 +157,39 @@ def _design(spec, key):
     return resolved(key, spec.design.get(key))[0]
 
 
-def propagate_mission(mission, rtol: float = 1e-8) -> MissionFlight:
-    """Fly ``mission``'s ascent plan at its starting values (module docstring)."""
+def guess_flight(mission, rtol: float = 1e-8) -> MissionFlight:
+    """The propagation that seeds a mission's collocation (module docstring).
+
+    When the plan has a pitch-over whose angle the mission leaves to the default and a stage
+    separates, the angle is chosen (bisection within its bounds) so that the flight-path angle
+    at the first separation is ``SEPARATION_FLIGHT_PATH_ANGLE``: the seed's 1.77 deg suits the
+    seed vehicle's thrust-to-weight only, and a lofted first stage leaves an upper stage no
+    propellant to reach orbit with.
+    """
+    lpo = [p for p in mission.plan.phases if p.kind == "linear_pitch_over"]
+    drops = [d for d in mission.drops() if d.stages]
+    given = lpo and (lpo[0].design.get("delta_theta_lpo_deg") is not None
+                     and lpo[0].design["delta_theta_lpo_deg"].value is not None)
+    if not lpo or given or not drops:
+        return propagate_mission(mission, rtol)
+    stop = drops[0].after
+    target = math.radians(SEPARATION_FLIGHT_PATH_ANGLE)
+    _, lo, hi, _ = resolved("delta_theta_lpo_deg", lpo[0].design.get("delta_theta_lpo_deg"))
+    for _ in range(12):
+        mid = 0.5 * (lo + hi)
+        f = propagate_mission(mission, rtol, lpo=mid, stop_after=stop)
+        end = f.phases[mission.plan.phases[stop].name].end_state
+        if f.failure or end is None or end[3] < target:
+            hi = mid
+        else:
+            lo = mid
+    return propagate_mission(mission, rtol, lpo=0.5 * (lo + hi))
+
+
+def propagate_mission(mission, rtol: float = 1e-8, lpo: float | None = None,
+                      stop_after: int | None = None) -> MissionFlight:
+    """Fly ``mission``'s ascent plan at its starting values (module docstring); ``lpo``
+    [rad] replaces the pitch-over angle; ``stop_after`` ends after that phase index."""
     pl = mission.planet
     r0 = pl.radius
     v = mission.vehicle
@@ -165,6 +206,8 @@ def propagate_mission(mission, rtol: float = 1e-8) -> MissionFlight:
     ground = _event(lambda t, y: y[0] - r0 + 1.0, -1.0)
     last_pitch = VERTICAL
     for i, spec in enumerate(mission.plan.phases):
+        if stop_after is not None and i > stop_after:
+            break
         flown = FlownPhase(spec.name)
         flight.phases[spec.name] = flown
         if flight.failure:  # stand-still estimate after a failure
@@ -183,7 +226,7 @@ def propagate_mission(mission, rtol: float = 1e-8) -> MissionFlight:
 
         ended = False
         for law, t_to, extra, vertical, n_end in _laws(mission, spec, flown, t, y, t_burnout,
-                                                       t_stop, events, last_pitch):
+                                                       t_stop, events, last_pitch, lpo):
             res, states = _run(rhs, law, t, t_to, y, [ground, *extra], vertical, rtol)
             flight.nfev += res.nfev
             flown.pieces.append(Piece(res.t, states, res.sol, law, vertical,
@@ -249,20 +292,23 @@ def _end_events(mission, spec, rhs, t0, t_burnout):
         return [_event(fall, -1.0)], t_burnout
     if end == "apoapsis":
         return [_event(lambda t, y: np.sin(y[3]), -1.0)], t0 + 3.0e4
-    if end == "transfer":
-        ra = pl.radius + mission.target.apogee_altitude
+    if end in ("transfer", "orbit"):
+        target = mission.target
+        if end == "orbit" and any(p.end == "transfer" for p in mission.plan.phases):
+            target = target.circular_at_apogee()
+        a = pl.radius + 0.5 * (target.perigee_altitude + target.apogee_altitude)
 
-        def apo(t, y):
+        def energy(t, y):
             st = {"radius": y[0:1], "speed": y[2:3], "flight_path_angle": y[3:4]}
             el, _ = orbit.planar(st, False, pl.mu, pl.radius, pl.rotation_rate)
-            return el["apogee_altitude"][0] + pl.radius - ra
-        return [_event(apo, 1.0)], t_burnout
+            return el["semi_major_axis"][0] - a
+        return [_event(energy, 1.0)], t_burnout
     if end == "duration" or (end == "free" and spec.duration_s):
         return [], t0 + spec.duration_s
     return [], t_burnout
 
 
-def _laws(mission, spec, flown, t, y, t_burnout, t_stop, events, last_pitch):
+def _laws(mission, spec, flown, t, y, t_burnout, t_stop, events, last_pitch, lpo=None):
     """(law, end time, events, vertical, stop on event) of each piece of a phase."""
     kind = spec.kind
     cap = min(t_stop, t_burnout)
@@ -276,7 +322,7 @@ def _laws(mission, spec, flown, t, y, t_burnout, t_stop, events, last_pitch):
     if kind in ("linear_pitch_over", "exponential_decay"):
         key = "pitch_over_duration_s" if kind == "linear_pitch_over" else "decay_duration_s"
         dt = _design(spec, key)
-        dth = flown.params.get("delta_theta_lpo") or _shared_lpo(mission)
+        dth = lpo or _shared_lpo(mission)
         flown.params.update({"delta_theta_lpo": dth, "duration": dt})
         opts = {"decay_rate": 3.0, "normalized": True} if kind == "exponential_decay" else {}
         yield PitchLaw(kind, t, dt, {"delta_theta_lpo": dth}, opts), min(t + dt, cap), [], \
@@ -301,7 +347,7 @@ def _laws(mission, spec, flown, t, y, t_burnout, t_stop, events, last_pitch):
             fast = _event(lambda t, y: y[2] - PITCH_OVER_SPEED, 1.0)
             yield PitchLaw("vertical_liftoff"), cap, [*events, fast], False, len(events)
             t = flown.t_end
-        dth = _shared_lpo(mission)
+        dth = lpo or _shared_lpo(mission)
         for law, dt in (("linear_pitch_over", d["pitch_over_duration_s"].default),
                         ("exponential_decay", d["decay_duration_s"].default)):
             opts = {"decay_rate": 3.0, "normalized": True} if law == "exponential_decay" else {}
@@ -317,8 +363,11 @@ def _laws(mission, spec, flown, t, y, t_burnout, t_stop, events, last_pitch):
         yield PitchLaw("gravity_turn", t), cap, [*events, turn], False, len(events)
         t = flown.t_end
     pitch0 = float(flown.pitch(t)[0]) if flown.pieces else float(y[3])
+    # an upper stage (a free-control phase that starts in flight) ends nearly horizontal
+    final = UPPER_STAGE_FINAL_PITCH if spec.stage != mission.plan.phases[0].stage else \
+        d["pitch_final_deg"].default
     params = {"xi": d["xi"].default, "pitch_initial": pitch0 + math.radians(0.9),
-              "pitch_final": math.radians(d["pitch_final_deg"].default)}
+              "pitch_final": math.radians(final)}
     yield PitchLaw("bilinear_tangent", t, max(t_burnout - t, 1.0), params,
                    {"amplitude_base": 100.0}), cap, events, False, len(events)
 

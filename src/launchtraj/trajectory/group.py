@@ -29,7 +29,7 @@ from __future__ import annotations
 import openmdao.api as om
 
 from launchtraj.phases.common import VEHICLE_PARAMETERS
-from launchtraj.shooting.flight import propagate_mission
+from launchtraj.shooting.flight import guess_flight
 from launchtraj.trajectory.builder import build_trajectory, stage_parameter
 from launchtraj.trajectory.mass_budget import MassBudgetComp, stage_input
 from launchtraj.trajectory.outputs import FlightFiguresComp, timeseries_length
@@ -59,7 +59,7 @@ class MissionTrajectoryGroup(om.Group):
     def setup(self):
         m = self.options["mission"]
         self.mission = m
-        self.flight = self.options["flight"] or propagate_mission(m)
+        self.flight = self.options["flight"] or guess_flight(m)
         traj = build_trajectory(m, self.flight, self.options["transcription"],
                                 self.options["order"], self.options["segments_factor"])
         self.traj = traj
