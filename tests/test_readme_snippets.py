@@ -18,6 +18,6 @@ def test_readme_snippet_runs(index, capsys, tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)
     namespace = {}
     exec(compile(SNIPPETS[index], f"README.md snippet {index}", "exec"), namespace)
-    printed = capsys.readouterr().out.split()
+    last = capsys.readouterr().out.strip().splitlines()[-1].split()
     # every snippet ends by printing whether the solve converged: it must have
-    assert printed and printed[0] == "True", printed
+    assert last[0] == "True", last
