@@ -71,3 +71,28 @@ def test_example_ssto_seed_quick():
     # free pitch contains the guidance laws' pitch histories; free throttle contains free pitch
     assert by_key["c"]["propellant_mass"] <= by_key["b"]["propellant_mass"] * 1.001
     assert by_key["d"]["propellant_mass"] < by_key["c"]["propellant_mass"]
+
+
+def test_example_tsto_2d_matches_cli(tmp_path):
+    """examples/tsto_2d/tsto_2d.py and `launchtraj solve` of its toml: the same converged GLOW."""
+    import json
+
+    from launchtraj import cli
+
+    s = runpy.run_path(str(EXAMPLES_DIR / "tsto_2d" / "tsto_2d.py"))["main"](out=tmp_path / "py")
+    assert s["converged"]
+    for name in ("summary.json", "report.txt", "histories.png"):
+        assert (tmp_path / "py" / name).is_file(), name
+    assert abs(s["orbit"]["perigee_altitude"] - 200e3) < 1.0
+    assert abs(s["orbit"]["apogee_altitude"] - 200e3) < 1.0
+    # separation at the end of the gravity turn drops the first stage's 25 t dry mass
+    assert s["drops"][0]["after"] == "gravity_turn"
+    assert s["drops"][0]["dropped_mass"] == pytest.approx(25000.0, rel=1e-9)
+
+    toml = EXAMPLES_DIR / "tsto_2d" / "tsto_2d.toml"
+    assert cli.main(["solve", str(toml), "--out", str(tmp_path / "cli"), "--quiet"]) == 0
+    for name in ("summary.json", "report.txt", "histories.png"):
+        assert (tmp_path / "cli" / name).is_file(), name
+    c = json.loads((tmp_path / "cli" / "summary.json").read_text())
+    assert c["converged"]
+    assert c["gross_liftoff_mass_kg"] == pytest.approx(s["gross_liftoff_mass_kg"], rel=1e-9)
