@@ -13,7 +13,7 @@ from dataclasses import dataclass
 
 from pydantic import Field, model_validator
 
-from launchtraj.constants import G0
+from launchtraj.constants import G0, SEA_LEVEL_PRESSURE
 from launchtraj.mission import checks
 from launchtraj.mission.base import Section
 from launchtraj.mission.environment import Environment
@@ -104,16 +104,23 @@ class Mission(Section):
 
     def ideal_delta_v(self) -> float:
         """Largest ideal (rocket-equation) delta-v of all stages [m/s]: at the propellant
-        loads, or at their upper bounds when free (infinite for a free load without one)."""
+        loads, or at their upper bounds when free. A free first-stage load without an upper
+        bound is bounded on the pad by lift-off (the weight stays below the sea-level thrust,
+        as ``config.checks.ideal_delta_v``); any other free load without one: infinite."""
         v = self.vehicle
         above = v.payload_mass_kg + (v.fairing.mass_kg if v.fairing else 0.0)
         total = 0.0
-        for stage in reversed(v.stages):
+        for k in reversed(range(len(v.stages))):
+            stage = v.stages[k]
             load = stage.propellant_mass_kg
             if stage.propellant_mass_free:
                 load = stage.propellant_bounds[1]
-                if load is None:
+                if load is None and (k > 0 or self.in_flight):
                     return math.inf
+                if load is None:
+                    liftoff = stage.engine.thrust_n(SEA_LEVEL_PRESSURE) / \
+                        self.planet.surface_gravity
+                    load = max(liftoff - above - stage.dry_mass_kg, 0.0)
             mf = above + stage.dry_mass_kg
             total += G0 * stage.engine.isp_vacuum_s * math.log((mf + load) / mf)
             above = mf + load

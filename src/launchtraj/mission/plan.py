@@ -48,6 +48,12 @@ DEFAULT_CLUSTER = {"linear_pitch_over": 2.0, "exponential_decay": 2.0, "gravity_
 right after lift-off the flight-path angle turns fastest."""
 
 
+KIND_OPTIONS = {"decay_rate": "exponential_decay", "normalized_decay": "exponential_decay",
+                "amplitude_base": "bilinear_tangent", "pitch_min_deg": "free_control",
+                "pitch_max_deg": "free_control", "throttle": "free_control"}
+"""Phase options that apply to one kind only."""
+
+
 class PhaseSpec(Section):
     """One phase: its guidance law (kind), the stage that burns, its end event and grid."""
 
@@ -65,6 +71,17 @@ class PhaseSpec(Section):
         "segment crowding towards the start (1: uniform; default by kind)"))
     design: dict[str, DesignValue] = Field(default_factory=dict, description=(
         "starting values and bounds of the law's design parameters"))
+    decay_rate: float = Field(3.0, gt=0.0, description=(
+        "exponential_decay: k of seed eq 6.7"))
+    normalized_decay: bool = Field(True, description=(
+        "exponential_decay: the angle of attack reaches exactly 0 at the end (false: the "
+        "seed's law, which ends at exp(-k) of the pitch-over angle, a pitch jump)"))
+    amplitude_base: float = Field(100.0, gt=1.0, description=(
+        "bilinear_tangent: the base a of seed eq 6.9"))
+    pitch_min_deg: float = Field(-90.0, ge=-90.0, le=90.0, description=(
+        "free_control: lower bound of the pitch control"))
+    pitch_max_deg: float = Field(90.0, ge=-90.0, le=90.0, description=(
+        "free_control: upper bound of the pitch control"))
 
     @model_validator(mode="after")
     def _consistent(self):
@@ -90,10 +107,24 @@ class PhaseSpec(Section):
             raise ValueError(f"a {self.kind} phase ends by its law: end = 'law'")
         if self.end == "burnout" and self.kind == "coast":
             raise ValueError("a coast burns nothing: it cannot end at burnout")
+        for key, kind in KIND_OPTIONS.items():
+            if key in self.model_fields_set and self.kind != kind:
+                raise ValueError(f"{key} applies to {kind} phases, not {self.kind}")
+        if not self.pitch_min_deg < self.pitch_max_deg:
+            raise ValueError(f"pitch_min_deg ({self.pitch_min_deg}) must be below "
+                             f"pitch_max_deg ({self.pitch_max_deg})")
         if self.throttle == "free" and self.kind != "free_control":
             raise ValueError("throttle = 'free' needs kind = 'free_control' (the guidance laws "
                              "fly at full throttle)")
         return self
+
+    def law_options(self) -> dict:
+        """Keyword options of the phase's guidance kernel (``physics.guidance``)."""
+        if self.kind == "exponential_decay":
+            return {"decay_rate": self.decay_rate, "normalized": self.normalized_decay}
+        if self.kind == "bilinear_tangent":
+            return {"amplitude_base": self.amplitude_base}
+        return {}
 
     @property
     def num_segments(self) -> int:

@@ -324,8 +324,8 @@ def _laws(mission, spec, flown, t, y, t_burnout, t_stop, events, last_pitch, lpo
         dt = _design(spec, key)
         dth = lpo or _shared_lpo(mission)
         flown.params.update({"delta_theta_lpo": dth, "duration": dt})
-        opts = {"decay_rate": 3.0, "normalized": True} if kind == "exponential_decay" else {}
-        yield PitchLaw(kind, t, dt, {"delta_theta_lpo": dth}, opts), min(t + dt, cap), [], \
+        yield PitchLaw(kind, t, dt, {"delta_theta_lpo": dth}, spec.law_options()), \
+            min(t + dt, cap), [], \
             False, 0
         return
     if kind == "gravity_turn" or kind == "coast":
@@ -338,7 +338,7 @@ def _laws(mission, spec, flown, t, y, t_burnout, t_stop, events, last_pitch, lpo
                   "pitch_final": _design(spec, "pitch_final_deg")}
         flown.params.update(params)
         yield PitchLaw("bilinear_tangent", t, max(t_burnout - t, 1.0), params,
-                       {"amplitude_base": 100.0}), cap, events, False, len(events)
+                       spec.law_options()), cap, events, False, len(events)
         return
     # free control: the seed's laws in sequence (module docstring)
     d = DESIGN_PARAMETERS

@@ -62,8 +62,8 @@ def estimates(mission, flight) -> dict[str, PhaseEstimate]:
 def _param_kwargs(spec, key, ref=None) -> dict:
     """``add_parameter`` keywords of a design parameter: bounds, or fixed."""
     value, lower, upper, fixed = resolved(key, spec.design.get(key))
-    if fixed:
-        return {"val": value, "opt": False}
+    if fixed:  # no bounds nor scaling on a fixed parameter (Dymos warns they do nothing)
+        return {"val": value, "opt": False, "lower": None, "upper": None, "ref": None}
     return {"val": value, "opt": True, "lower": lower, "upper": upper,
             **({} if ref is None else {"ref": ref})}
 
@@ -82,9 +82,11 @@ def _make_phase(mission, i, spec, estimate, transcription, order, segments_facto
         stage = mission.vehicle.stage(spec.stage)
         return free_control_phase(estimate, values, num_segments=n, segment_ends=ends,
                                   throttle=spec.throttle == "free",
-                                  throttle_min=stage.engine.throttle_min, **common)
+                                  throttle_min=stage.engine.throttle_min,
+                                  pitch_bounds=(np.deg2rad(spec.pitch_min_deg),
+                                                np.deg2rad(spec.pitch_max_deg)), **common)
     return PHASE_BUILDERS[spec.kind](estimate, values, num_segments=n, segment_ends=ends,
-                                     **common)
+                                     **common, **spec.law_options())
 
 
 def build_trajectory(mission, flight, transcription="radau", order: int = 3,
@@ -132,7 +134,7 @@ def _vehicle_parameters(traj, mission):
 
 
 def _start(phase, spec, mission, estimate):
-    phase.set_time_options(fix_initial=True)
+    phase.set_time_options(fix_initial=True, initial_ref=None)
     phase.set_state_options("mass", fix_initial=False, lower=1.0,
                             ref=estimate.initial["mass"])
     if mission.in_flight:
@@ -174,14 +176,16 @@ def _end(traj, phases, mission, i, spec):
         value, lower, upper, fixed = resolved(LAW_END_PARAMETERS[spec.kind],
                                               spec.design.get(LAW_END_PARAMETERS[spec.kind]))
         if fixed:
-            phase.set_time_options(fix_duration=True, duration_bounds=(None, None))
+            phase.set_time_options(fix_duration=True, duration_bounds=(None, None),
+                                   duration_ref=None)
         else:
             phase.set_time_options(duration_bounds=(lower, upper))
     elif end == "altitude":
         phase.add_boundary_constraint("altitude", loc="final", equals=spec.end_altitude_m,
                                       units="m", ref=1.0e4)
     elif end == "duration":
-        phase.set_time_options(fix_duration=True, duration_bounds=(None, None))
+        phase.set_time_options(fix_duration=True, duration_bounds=(None, None),
+                               duration_ref=None)
     elif end == "fairing":
         name, value, units = mission.vehicle.fairing.condition
         phase.add_boundary_constraint(name, loc="final", equals=value, units=units,
@@ -223,8 +227,12 @@ def _guidance_parameters(traj, phases, mission):
     specs = mission.plan.phases
     lpo = [s for s in specs if s.kind in ("linear_pitch_over", "exponential_decay")]
     if lpo:
+        # one trajectory parameter feeds the phases' own (then fixed) parameters
+        for s in lpo:
+            phases[s.name].set_parameter_options("delta_theta_lpo", opt=False, lower=None,
+                                                 upper=None, ref=None)
         traj.add_parameter("delta_theta_lpo", units="rad", static_target=True,
-                           targets={s.name: ["delta_theta_lpo"] for s in lpo},
+                           targets={s.name: "delta_theta_lpo" for s in lpo},
                            **_param_kwargs(lpo[0], "delta_theta_lpo_deg", np.deg2rad(2.0)))
     for i, spec in enumerate(specs):
         if spec.kind != "bilinear_tangent":

@@ -33,19 +33,20 @@ def _clean(value):
     return value
 
 
-def desvars_at_bounds(prob, rtol: float = 1e-6) -> list[str]:
-    """Design variables with some entry on a bound (scaled values)."""
+def desvars_at_bounds(prob, tol: float = 1e-6) -> list[str]:
+    """Design variables with some entry on a bound: within ``tol`` of it in driver-scaled
+    units (OpenMDAO keeps the bounds in model units)."""
     drv = prob.driver
-    values = drv.get_design_var_values(driver_scaling=True)
+    values = drv.get_design_var_values(driver_scaling=False)
     out = []
     for name, meta in drv._designvars.items():
         x = np.ravel(values[name])
+        scaler = 1.0 if meta["total_scaler"] is None else np.ravel(meta["total_scaler"])
         for bound in ("lower", "upper"):
             if meta[bound] is None:
                 continue
             b = np.ravel(meta[bound]).astype(float)
-            if np.all(np.abs(b) < 1e29) and np.any(np.abs(x - b) <= rtol * np.maximum(
-                    1.0, np.abs(b))):
+            if np.all(np.abs(b) < 1e29) and np.any(np.abs(x - b) * scaler <= tol):
                 out.append(f"{name} ({bound})")
     return out
 

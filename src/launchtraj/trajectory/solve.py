@@ -57,10 +57,11 @@ def _val(prob, path, index=None):
 
 
 def phase_table(prob, mission, prefix: str = "traj") -> dict:
-    """Per ascent phase: start/end time, start/end state (every state it has), its stage."""
+    """Per ascent phase: stage, kind, end event, start/end time, start/end state (every state
+    it has) and ``design`` (the optimized guidance values: ``_phase_design``)."""
     from launchtraj.trajectory.builder import phase_states
 
-    out = {}
+    out, previous = {}, None
     for spec in mission.plan.phases:
         ts = f"{prefix}.{spec.name}.timeseries"
         row = {"stage": spec.stage, "kind": spec.kind, "end": spec.end,
@@ -68,8 +69,28 @@ def phase_table(prob, mission, prefix: str = "traj") -> dict:
         for state in phase_states(spec):
             row[f"{state}_start"] = _val(prob, f"{ts}.{state}", 0)
             row[f"{state}_end"] = _val(prob, f"{ts}.{state}", -1)
+        row["design"] = _phase_design(prob, spec, prefix, previous)
         out[spec.name] = row
+        previous = spec
     return out
+
+
+def _phase_design(prob, spec, prefix, previous) -> dict:
+    """The optimized guidance design values of a phase (SI, rad)."""
+    p = f"{prefix}.{spec.name}"
+    if spec.kind == "vertical_liftoff":
+        return {"liftoff_altitude": _val(prob, f"{p}.parameter_vals:liftoff_altitude")}
+    if spec.kind in ("linear_pitch_over", "exponential_decay"):
+        return {"delta_theta_lpo": _val(prob, f"{prefix}.parameter_vals:delta_theta_lpo"),
+                "duration": _val(prob, f"{p}.t_duration")}
+    if spec.kind == "bilinear_tangent":
+        d = {k: _val(prob, f"{p}.parameter_vals:{k}") for k in ("xi", "pitch_initial",
+                                                                 "pitch_final")}
+        if previous is not None and previous.kind not in ("coast", "vertical_liftoff"):
+            before = _val(prob, f"{prefix}.{previous.name}.timeseries.pitch", -1)
+            d["delta_theta_btl"] = d["pitch_initial"] - before
+        return d
+    return {}
 
 
 def _series_max(prob, mission, name, absolute=False):

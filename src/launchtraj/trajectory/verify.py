@@ -22,11 +22,6 @@ from launchtraj.physics import orbit
 from launchtraj.shooting.flight import stage_rhs
 from launchtraj.shooting.rhs import PitchLaw
 
-LAW_OPTIONS = {"exponential_decay": {"decay_rate": 3.0, "normalized": True},
-               "bilinear_tangent": {"amplitude_base": 100.0}}
-"""Keyword options of the laws, as the phase builders set them."""
-
-
 def planar_orbit(final: dict, planet) -> dict:
     """Osculating orbit of a final 2D state (``physics.orbit.planar``): perigee and apogee
     altitude [m], eccentricity, semi-major axis [m]."""
@@ -64,7 +59,7 @@ def _steering(prob, spec, ts, t0, duration):
         for p in ("xi", "pitch_initial", "pitch_final"):
             params[p] = float(_series(prob, f"traj.{name}.parameter_vals:{p}")[0])
     timed = law in ("linear_pitch_over", "exponential_decay", "bilinear_tangent")
-    pl = PitchLaw(law, t0, duration if timed else None, params, LAW_OPTIONS.get(law, {}))
+    pl = PitchLaw(law, t0, duration if timed else None, params, spec.law_options())
     return pl.pitch, None
 
 
