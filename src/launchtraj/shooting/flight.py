@@ -157,7 +157,19 @@ def _design(spec, key):
     return resolved(key, spec.design.get(key))[0]
 
 
-def guess_flight(mission, rtol: float = 1e-8) -> MissionFlight:
+def vehicle_values(mission) -> dict:
+    """The vehicle quantities a propagation flies with: per stage its ODE values
+    (``Stage.ode_values``) plus ``dry_mass`` and ``propellant_mass`` [kg]; ``payload_mass``,
+    ``fairing_mass`` [kg]. A model's own values (an MDAO sizing model's) replace these through
+    ``values=`` of ``guess_flight`` / ``propagate_mission``."""
+    v = mission.vehicle
+    stages = {s.name: {**s.ode_values(), "dry_mass": s.dry_mass_kg,
+                       "propellant_mass": s.propellant_mass_kg} for s in v.stages}
+    return {"stages": stages, "payload_mass": v.payload_mass_kg,
+            "fairing_mass": v.fairing.mass_kg if v.fairing else 0.0}
+
+
+def guess_flight(mission, rtol: float = 1e-8, values: dict | None = None) -> MissionFlight:
     """The propagation that seeds a mission's collocation (module docstring).
 
     When the plan has a pitch-over whose angle the mission leaves to the default and a stage
@@ -171,37 +183,41 @@ def guess_flight(mission, rtol: float = 1e-8) -> MissionFlight:
     given = lpo and (lpo[0].design.get("delta_theta_lpo_deg") is not None
                      and lpo[0].design["delta_theta_lpo_deg"].value is not None)
     if not lpo or given or not drops:
-        return propagate_mission(mission, rtol)
+        return propagate_mission(mission, rtol, values=values)
     stop = drops[0].after
     target = math.radians(SEPARATION_FLIGHT_PATH_ANGLE)
     _, lo, hi, _ = resolved("delta_theta_lpo_deg", lpo[0].design.get("delta_theta_lpo_deg"))
     for _ in range(12):
         mid = 0.5 * (lo + hi)
-        f = propagate_mission(mission, rtol, lpo=mid, stop_after=stop)
+        f = propagate_mission(mission, rtol, lpo=mid, stop_after=stop, values=values)
         end = f.phases[mission.plan.phases[stop].name].end_state
         if f.failure or end is None or end[3] < target:
             hi = mid
         else:
             lo = mid
-    return propagate_mission(mission, rtol, lpo=0.5 * (lo + hi))
+    return propagate_mission(mission, rtol, lpo=0.5 * (lo + hi), values=values)
 
 
 def propagate_mission(mission, rtol: float = 1e-8, lpo: float | None = None,
-                      stop_after: int | None = None) -> MissionFlight:
+                      stop_after: int | None = None, values: dict | None = None) -> MissionFlight:
     """Fly ``mission``'s ascent plan at its starting values (module docstring); ``lpo``
     [rad] replaces the pitch-over angle; ``stop_after`` ends after that phase index."""
     pl = mission.planet
     r0 = pl.radius
     v = mission.vehicle
-    left = {s.name: s.propellant_mass_kg for s in v.stages}
+    vals = values or vehicle_values(mission)
+    sv = vals["stages"]
+    left = {name: sv[name]["propellant_mass"] for name in sv}
+    glow = vals["payload_mass"] + vals["fairing_mass"] + sum(
+        x["dry_mass"] + x["propellant_mass"] for x in sv.values())
     drops = {d.after: d for d in mission.drops()}
     flight = MissionFlight({})
     if mission.in_flight:
         s0 = mission.initial_state
         y = np.array([r0 + s0.altitude_m, 0.0, s0.speed_m_s,
-                      math.radians(s0.flight_path_angle_deg), v.gross_mass_kg])
+                      math.radians(s0.flight_path_angle_deg), glow])
     else:
-        y = np.array([r0, 0.0, 0.0, VERTICAL, v.gross_mass_kg])
+        y = np.array([r0, 0.0, 0.0, VERTICAL, glow])
     t = 0.0
     ground = _event(lambda t, y: y[0] - r0 + 1.0, -1.0)
     last_pitch = VERTICAL
@@ -219,7 +235,7 @@ def propagate_mission(mission, rtol: float = 1e-8, lpo: float | None = None,
             continue
         coast = spec.kind == "coast"
         stage = mission.flying_stage(i)
-        rhs = stage_rhs(mission, stage.ode_values(), coast)
+        rhs = stage_rhs(mission, sv[stage.name], coast)
         mdot = -rhs.mass_rate
         t_burnout = t + left[stage.name] / mdot if not coast and mdot > 0 else math.inf
         events, t_stop = _end_events(mission, spec, rhs, t, t_burnout)
@@ -249,9 +265,9 @@ def propagate_mission(mission, rtol: float = 1e-8, lpo: float | None = None,
         flown.end_state = y.copy()
         if i in drops:
             d = drops[i]
-            y[4] -= sum(v.stage(s).dry_mass_kg + left[s] for s in d.stages)
+            y[4] -= sum(sv[s]["dry_mass"] + left[s] for s in d.stages)
             if d.fairing:
-                y[4] -= v.fairing.mass_kg
+                y[4] -= vals["fairing_mass"]
     return flight
 
 

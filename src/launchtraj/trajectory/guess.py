@@ -56,3 +56,35 @@ def set_flight_guess(traj, mission, flight) -> None:
                 phase.set_parameter_val(name, params[name])
         if spec.kind == "linear_pitch_over":
             traj.set_parameter_val("delta_theta_lpo", params["delta_theta_lpo"])
+
+
+def model_values(prob, group, prefix: str = "") -> dict:
+    """The vehicle quantities the set-up model has now (``shooting.flight.vehicle_values``
+    layout), read from the group's promoted inputs: what a connected sizing model feeds."""
+    from launchtraj.phases.common import VEHICLE_PARAMETERS
+
+    m = group.mission
+
+    def val(name):
+        return float(np.ravel(prob.get_val(prefix + name))[0])
+
+    stages = {}
+    for s in m.vehicle.stages:
+        stages[s.name] = {q: val(f"{s.name}:{q}") for q in VEHICLE_PARAMETERS}
+        stages[s.name]["dry_mass"] = val(f"{s.name}:dry_mass")
+        stages[s.name]["propellant_mass"] = val(f"{s.name}:propellant_mass")
+    fairing = val("fairing_mass") if m.vehicle.fairing else 0.0
+    return {"stages": stages, "payload_mass": val("payload_mass"), "fairing_mass": fairing}
+
+
+def set_model_guess(prob, group, prefix: str = "") -> None:
+    """Propagate the plan with the model's current vehicle values and set it as the guess.
+
+    For a ``MissionTrajectoryGroup`` inside a larger Problem (``prefix``: its path with a
+    trailing dot): call after ``prob.setup()`` (and ``final_setup``/``run_model`` if upstream
+    components compute the vehicle); never writes the vehicle inputs themselves.
+    """
+    from launchtraj.shooting.flight import guess_flight
+
+    flight = guess_flight(group.mission, values=model_values(prob, group, prefix))
+    set_flight_guess(group.traj, group.mission, flight)
