@@ -1,10 +1,12 @@
 """Benchmark: growth of the time per IPOPT iteration with the number of collocation nodes.
 
-The seed's guidance-law SSTO case (``launchtraj.ascent.solve``, automatic initial guess) is
-solved with every phase's segment count of ``COARSE_SEGMENTS`` multiplied by 1, 2, 4 and 8
-(``--scales``). At each size:
+The seed's guidance-law SSTO mission (``launchtraj.mission.presets.seed_ssto('guidance')``, the
+coarse grid) is solved by ``launchtraj.trajectory.solve.solve(mission, segments_factor=scale,
+verify=False)`` (automatic initial guess) with every phase's segment count multiplied by 1, 2,
+4 and 8 (``--scales``); ``--mission tsto`` runs the two-stage ``presets.seed_tsto()`` instead.
+At each size:
 
-- nodes: sum over the five phases of the transcription grid's nodes (``grid_data.num_nodes``:
+- nodes: sum over the phases of the transcription grid's nodes (``grid_data.num_nodes``:
   segments x (order + 1) for Radau, segments x order for Gauss-Lobatto; segment-boundary nodes
   counted once per segment, i.e. twice per interior boundary); also the collocation (defect)
   nodes ``subset_num_nodes['col']`` and the ODE evaluation points per model run (Radau: all
@@ -35,6 +37,7 @@ Run::
     python benchmarks/bench_scaling.py                 # scales 1 2 4 8, Radau, ~5-10 min
     python benchmarks/bench_scaling.py --quick         # scales 1 2, one repeat
     python benchmarks/bench_scaling.py --transcription gauss-lobatto
+    python benchmarks/bench_scaling.py --mission tsto  # the two-stage seed vehicle
     python benchmarks/bench_scaling.py --profile 8 --scales   # profile only
 """
 
@@ -42,7 +45,6 @@ from __future__ import annotations
 
 import argparse
 import cProfile
-import inspect
 import io
 import json
 import pstats
@@ -51,7 +53,9 @@ import sys
 import time
 
 import numpy as np
-from common import REPEAT_LIMIT, quiet
+from common import REPEAT_LIMIT, load_average, quiet
+
+MISSIONS = ("ssto", "tsto")
 
 
 def _time(fn, repeats=11):
@@ -63,23 +67,17 @@ def _time(fn, repeats=11):
     return statistics.median(times)
 
 
-def _plan_kwargs(fn) -> dict:
-    """``plan='guidance'`` where ``solve`` knows plans (older versions had only that)."""
-    return {"plan": "guidance"} if "plan" in inspect.signature(fn).parameters else {}
+def mission_of(name: str):
+    """The benchmarked mission: the seed SSTO ('ssto') or its two-stage version ('tsto')."""
+    from launchtraj.mission import presets
+
+    return presets.seed_ssto("guidance") if name == "ssto" else presets.seed_tsto()
 
 
-def segments(scale: int) -> dict:
-    from launchtraj.ascent import COARSE_SEGMENTS
-
-    return {k: int(v * scale) for k, v in COARSE_SEGMENTS.items()}
-
-
-def node_counts(traj, transcription: str) -> dict:
-    """Nodes of the five phases' grids (see the module docstring)."""
-    from launchtraj.ascent import PHASES
-
+def node_counts(traj, mission, transcription: str) -> dict:
+    """Nodes of the plan's phase grids (see the module docstring)."""
     total = col = disc = segs = 0
-    for name in PHASES:  # the guidance-law plan's phases
+    for name in mission.plan.names:
         gd = traj.phases._get_subsystem(name).options["transcription"].grid_data
         total += int(gd.num_nodes)
         col += int(gd.subset_num_nodes["col"])
@@ -121,28 +119,29 @@ def _totals_fn(prob):
     return lambda: prob.compute_totals(return_format="array", driver_scaling=True)
 
 
-def one_size(scale: int, transcription: str, repeats: int) -> dict:
-    from launchtraj.ascent import solve
+def one_size(scale: int, transcription: str, repeats: int, name: str = "ssto") -> dict:
+    from launchtraj.trajectory.solve import solve
 
+    mission = mission_of(name)
     runs = []
     for i in range(repeats):
         with quiet():
             t0 = time.perf_counter()
-            res = solve(transcription=transcription, num_segments=segments(scale),
-                        simulate=False, **_plan_kwargs(solve))
+            res = solve(mission, transcription=transcription, segments_factor=scale,
+                        verify=False)
             total = time.perf_counter() - t0
         drv = res["prob"].driver
         runs.append({"wall": res["wall_time"], "total": total,
                      "iterations": int(drv.ipopt_iterations), "evals": int(drv.iter_count),
                      "status": drv.ipopt_status, "coloring": _coloring_time(drv),
-                     "propellant_mass": res["propellant_mass"],
-                     "guess": str(res.get("guess", "rough"))})
+                     "propellant_mass": sum(p["load"] for p in res["propellant"].values()),
+                     "guess": res["guess"]["kind"]})
         if i == 0 and res["wall_time"] >= REPEAT_LIMIT:
             break
         if i < repeats - 1:
             del res  # free the previous problem before the next build
 
-    prob, traj = res["prob"], res["traj"]
+    prob, traj = res["prob"], res["group"].traj
     drv = prob.driver
     with quiet():
         t_model = _time(prob.run_model)
@@ -156,7 +155,7 @@ def one_size(scale: int, transcription: str, repeats: int) -> dict:
     est = t_model * med["evals"] + t_totals * (med["iterations"] + 1)
     per_iter_om = est / max(med["iterations"], 1)
     return {
-        "scale": scale, **node_counts(traj, transcription), "design_vars": n_dv,
+        "scale": scale, **node_counts(traj, mission, transcription), "design_vars": n_dv,
         "constraints": n_con, "jac_nnz": int(drv.jac_nnz), "colors": _colors(drv),
         "n": len(runs), "runs": runs,
         "iterations": [r["iterations"] for r in runs], "evals": med["evals"],
@@ -173,9 +172,9 @@ def slope(x, y) -> float:
     return float(np.polyfit(np.log(x), np.log(y), 1)[0])
 
 
-def print_table(rows: list[dict], transcription: str) -> dict:
-    print(f"\nScaling, {transcription}, order 3, segments = COARSE_SEGMENTS x scale, "
-          f"guess: {rows[0]['guess']}")
+def print_table(rows: list[dict], transcription: str, name: str = "ssto") -> dict:
+    print(f"\nScaling, {mission_of(name).name}, {transcription}, order 3, segments = coarse "
+          f"grid x scale, guess: {rows[0]['guess']}")
     hdr = (f"{'scale':>5s} {'nodes':>5s} {'col':>5s} {'nvar':>5s} {'ncon':>5s} {'nnz':>6s} "
            f"{'colors':>6s} {'n':>2s} {'iters':>8s} {'evals':>5s} {'wall s':>7s} {'color s':>7s} "
            f"{'ms/it':>7s} {'ms/it-c':>7s} {'model ms':>8s} {'totals ms':>9s} {'OM %':>5s} "
@@ -192,7 +191,8 @@ def print_table(rows: list[dict], transcription: str) -> dict:
               f"{100 * r['om_share']:5.0f} {r['propellant_mass'] / 1e3:8.3f}")
     print("(wall, color: medians of n solves; ms/it = wall / iterations; ms/it-c excludes the "
           "coloring;\n model, totals: one evaluation at the optimum, median of 11; OM % = "
-          "(model x evals + totals x (iters + 1)) / (wall - coloring))")
+          "(model x evals + totals x (iters + 1)) / (wall - coloring); m_p: total propellant "
+          "load)")
     fits = {}
     if len(rows) >= 2:
         nodes = [r["nodes"] for r in rows]
@@ -212,14 +212,14 @@ def print_table(rows: list[dict], transcription: str) -> dict:
     return fits
 
 
-def profile(scale: int, transcription: str, top: int = 15) -> str:
-    from launchtraj.ascent import solve
+def profile(scale: int, transcription: str, top: int = 15, name: str = "ssto") -> str:
+    from launchtraj.trajectory.solve import solve
 
+    mission = mission_of(name)
     pr = cProfile.Profile()
     with quiet():
         pr.enable()
-        solve(transcription=transcription, num_segments=segments(scale), simulate=False,
-              **_plan_kwargs(solve))
+        solve(mission, transcription=transcription, segments_factor=scale, verify=False)
         pr.disable()
     buf = io.StringIO()
     pstats.Stats(pr, stream=buf).sort_stats("cumulative").print_stats(top)
@@ -233,6 +233,8 @@ def main(argv=None) -> dict:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--scales", type=int, nargs="*", default=None)
     ap.add_argument("--transcription", default="radau", choices=["radau", "gauss-lobatto"])
+    ap.add_argument("--mission", default="ssto", choices=MISSIONS,
+                    help="ssto: presets.seed_ssto('guidance'); tsto: presets.seed_tsto()")
     ap.add_argument("--repeats", type=int, default=3)
     ap.add_argument("--quick", action="store_true", help="scales 1 2, one repeat")
     ap.add_argument("--profile", type=int, default=None, metavar="SCALE",
@@ -242,17 +244,19 @@ def main(argv=None) -> dict:
     scales = args.scales if args.scales is not None else ([1, 2] if args.quick else [1, 2, 4, 8])
     repeats = 1 if args.quick else args.repeats
 
-    import launchtraj.ascent  # noqa: F401  (import time excluded)
+    import launchtraj.trajectory.solve  # noqa: F401  (import time excluded)
 
+    print(load_average())
     rows = []
     for s in scales:
         print(f"running scale {s} ...", flush=True)
-        rows.append(one_size(s, args.transcription, repeats))
-    out = {"transcription": args.transcription, "rows": rows}
+        rows.append(one_size(s, args.transcription, repeats, args.mission))
+    out = {"mission": args.mission, "transcription": args.transcription, "rows": rows}
     if rows:
-        out["fits"] = print_table(rows, args.transcription)
+        out["fits"] = print_table(rows, args.transcription, args.mission)
     if args.profile is not None:
-        out["profile"] = profile(args.profile, args.transcription)
+        out["profile"] = profile(args.profile, args.transcription, name=args.mission)
+    print(load_average())
     if args.json:
         with open(args.json, "w") as f:
             json.dump(out, f, indent=1, default=float)

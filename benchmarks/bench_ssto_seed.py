@@ -1,17 +1,24 @@
 """Benchmark: the seed's SSTO case, guidance-law collocation (IPOPT) vs single shooting (COBYLA).
 
-Collocation: ``launchtraj.ascent.build_problem`` / ``solve`` exactly as a user calls them, from
-their automatic initial guess (no hand tuning), for Radau and Gauss-Lobatto, on the default grid
-(``num_segments=None``) and the seed's grid (``SEED_SEGMENTS``). Reported per configuration:
+Collocation: the mission ``launchtraj.mission.presets.seed_ssto(plan, grid)`` through
+``launchtraj.trajectory.solve.build_problem`` / ``solve`` exactly as a user calls them, from
+their automatic initial guess (the plan propagated; no hand tuning), for Radau and
+Gauss-Lobatto, on the coarse grid (``grid='coarse'``, the library's default segments per phase
+kind) and the seed's grid (``grid='seed'``, ``presets.SEED_GRID``). Plan 'guidance' (the five
+laws) by default; ``--plans`` adds 'free_pitch' and 'free_pitch_throttle'. Reported per
+configuration:
 
-- build [s]: wall time of ``build_problem`` (problem, driver, setup, initial guess, which is
-  a shooting propagation of the seed design when that is the default);
-- solve [s]: ``solve()["wall_time"]`` (the driver run: IPOPT including the dynamic total
-  coloring); total [s]: wall time of the whole ``solve()`` call (build + solve + simulate);
+- build [s]: wall time of ``build_problem`` (problem, driver, setup, and the initial guess:
+  one propagation of the plan);
+- solve [s]: ``solve()["wall_time"]`` (the driver run: IPOPT including the total sparsity and
+  coloring); verify [s]: the kernel re-integration of the optimum
+  (``trajectory.verify.verify_flight``, what ``solve()`` runs after the driver; timed on its
+  own, ``solve(..., verify=False)`` then ``verify_flight``); total [s]: ``solve()`` without
+  verification plus the verification, i.e. the whole ``solve(mission)`` call;
 - IPOPT iterations, status, propellant mass, nodes (rows of the phases' timeseries), the kind
-  of initial guess ``solve()`` used, and the simulate mismatch: largest relative difference of
-  the final states (``simulate['final_worst']``) and of every phase's end states
-  (``simulate['worst']``) between collocation and ``solve_ivp`` of the optimal controls.
+  of initial guess, and the verification mismatch: largest relative difference between the
+  collocated and the re-integrated states at orbit insertion (``verification['final']``) and at
+  every phase end (``verification['worst']``), and the right-hand-side evaluations (``nfev``).
 
 Shooting reference: one ``propagate`` of the seed's table 7 design, and one COBYLA run from
 table 5 with the tight final conditions of ``examples/ssto_seed/shooting.py`` (2 km, 1 m/s,
@@ -20,22 +27,24 @@ table 5 with the tight final conditions of ``examples/ssto_seed/shooting.py`` (2
 Timings are medians of 3 repeats when one run takes < 20 s, else of 1 run (column ``n``).
 Run from any directory (OpenMDAO's '*_out' folders go to a temporary OPENMDAO_WORKDIR)::
 
-    python benchmarks/bench_ssto_seed.py            # full, ~3-6 min on 2 shared cores
-    python benchmarks/bench_ssto_seed.py --quick    # smoke run: 1 repeat, Radau default grid,
+    python benchmarks/bench_ssto_seed.py            # full, ~2-4 min on 2 shared cores
+    python benchmarks/bench_ssto_seed.py --quick    # smoke run: 1 repeat, Radau coarse grid,
                                                     # one propagation, no COBYLA
+    python benchmarks/bench_ssto_seed.py --plans guidance free_pitch free_pitch_throttle
     python benchmarks/bench_ssto_seed.py --json out.json
 """
 
 from __future__ import annotations
 
 import argparse
-import inspect
 import json
 import statistics
 import sys
 import time
 
-from common import REPEAT_LIMIT, quiet
+from common import REPEAT_LIMIT, load_average, quiet
+
+PLANS = ("guidance", "free_pitch", "free_pitch_throttle")
 
 
 def repeat(fn, repeats: int, limit: float = REPEAT_LIMIT):
@@ -57,47 +66,52 @@ def median(values):
     return statistics.median(values) if values else float("nan")
 
 
-def _plan_kwargs(fn) -> dict:
-    """``plan='guidance'`` where the function knows plans (older versions had only that)."""
-    return {"plan": "guidance"} if "plan" in inspect.signature(fn).parameters else {}
+def bench_collocation(transcription: str, grid: str, repeats: int,
+                      plan: str = "guidance") -> dict:
+    from launchtraj.mission import presets
+    from launchtraj.trajectory.solve import build_problem, solve
+    from launchtraj.trajectory.verify import verify_flight
 
-
-def bench_collocation(transcription: str, grid: str, repeats: int) -> dict:
-    from launchtraj import ascent
-
-    segs = None if grid == "default" else ascent.SEED_SEGMENTS
+    mission = presets.seed_ssto(plan, grid)
 
     def build():
         with quiet():
-            return ascent.build_problem(transcription=transcription, num_segments=segs,
-                                        **_plan_kwargs(ascent.build_problem))
+            return build_problem(mission, transcription=transcription)
 
     build_times, _ = repeat(build, repeats)
 
     def run():
         with quiet():
-            return ascent.solve(transcription=transcription, num_segments=segs, simulate=True,
-                                **_plan_kwargs(ascent.solve))
+            res = solve(mission, transcription=transcription, verify=False)
+        t0 = time.perf_counter()
+        res["verification"] = verify_flight(res["prob"], mission) if res["success"] else None
+        res["verify_time"] = time.perf_counter() - t0
+        return res
 
     totals, results = repeat(run, repeats)
     walls = [r["wall_time"] for r in results]
+    verify_times = [r["verify_time"] for r in results]
     r0 = results[0]
     drv = r0["prob"].driver
+    nan = float("nan")
     return {
-        "transcription": transcription, "grid": grid, "n": len(results),
+        "plan": plan, "transcription": transcription, "grid": grid, "n": len(results),
         "n_build": len(build_times),
-        "build": median(build_times), "solve": median(walls), "total": median(totals),
+        "build": median(build_times), "solve": median(walls), "verify": median(verify_times),
+        "total": median(totals),
         "solve_all": walls, "build_all": build_times, "total_all": totals,
+        "verify_all": verify_times,
         "iterations": [r["ipopt_iterations"] for r in results],
         "status": [r["ipopt_status"] for r in results],
         "success": [r["success"] for r in results],
-        "propellant_mass": [r["propellant_mass"] for r in results],
-        "mismatch": [r["simulate"]["worst"] if r.get("simulate") else float("nan")
+        "propellant_mass": [r["propellant"]["ssto"]["load"] for r in results],
+        "mismatch": [r["verification"]["worst"] if r["verification"] else nan
                      for r in results],
-        "mismatch_final": [r["simulate"].get("final_worst", r["simulate"]["worst"])
-                           if r.get("simulate") else float("nan") for r in results],
-        "guess": str(r0.get("guess", "rough")), "guess_time": r0.get("guess_time"),
-        "converged": [r.get("converged", r["success"]) for r in results],
+        "mismatch_final": [max(r["verification"]["final"].values()) if r["verification"]
+                           else nan for r in results],
+        "nfev": [r["verification"]["nfev"] if r["verification"] else 0 for r in results],
+        "guess": r0["guess"]["kind"], "guess_time": r0["guess"]["time"],
+        "converged": [r["converged"] for r in results],
         "nodes": r0["num_nodes"],
         "design_vars": int(len(drv.jac_cols) and (max(drv.jac_cols) + 1)),
         "jac_nnz": int(drv.jac_nnz),
@@ -136,22 +150,22 @@ def _fmt_list(vals, fmt):
 
 
 def print_table(rows: list[dict], shoot: dict) -> None:
-    print("\nCollocation (guidance-law phases, IPOPT from the automatic guess)")
-    hdr = (f"{'transcription':14s} {'grid':8s} {'nodes':>5s} {'n':>2s} {'build s':>8s} "
-           f"{'solve s':>8s} {'total s':>8s} {'iters':>9s} {'m_p t':>9s} {'mism.end':>9s} "
-           f"{'mism.all':>9s} status guess")
+    print("\nCollocation (presets.seed_ssto(plan, grid), IPOPT from the automatic guess)")
+    hdr = (f"{'plan':19s} {'transcription':14s} {'grid':6s} {'nodes':>5s} {'n':>2s} "
+           f"{'build s':>8s} {'solve s':>8s} {'verify s':>8s} {'total s':>8s} {'iters':>9s} "
+           f"{'m_p t':>9s} {'mism.end':>9s} {'mism.all':>9s} {'nfev':>5s} status guess")
     print(hdr)
     print("-" * len(hdr))
     for r in rows:
         mp = median(r["propellant_mass"]) / 1e3
-        print(f"{r['transcription']:14s} {r['grid']:8s} {r['nodes']:5d} {r['n']:2d} "
-              f"{r['build']:8.2f} {r['solve']:8.2f} {r['total']:8.2f} "
-              f"{_fmt_list(r['iterations'], '{:d}'):>9s} {mp:9.3f} "
+        print(f"{r['plan']:19s} {r['transcription']:14s} {r['grid']:6s} {r['nodes']:5d} "
+              f"{r['n']:2d} {r['build']:8.2f} {r['solve']:8.2f} {r['verify']:8.2f} "
+              f"{r['total']:8.2f} {_fmt_list(r['iterations'], '{:d}'):>9s} {mp:9.3f} "
               f"{max(r['mismatch_final']):9.2e} {max(r['mismatch']):9.2e} "
-              f"{_fmt_list(r['status'], '{:d}'):>6s} {r['guess']}")
-    print("(build, solve, total: medians of n runs; mism.end: simulate mismatch of the final "
-          "states,\n mism.all: of every phase end; worst of the n runs; build includes the "
-          "initial guess)")
+              f"{max(r['nfev']):5d} {_fmt_list(r['status'], '{:d}'):>6s} {r['guess']}")
+    print("(build, solve, verify, total: medians of n runs; total = solve(mission) with its "
+          "verification;\n mism.end: verification mismatch of the final states, mism.all: of "
+          "every phase end;\n worst of the n runs; build includes the initial guess)")
     print("\nSingle shooting reference (seed section 7.1)")
     print(f"  one propagation of table 7: {shoot['propagate'] * 1e3:8.1f} ms "
           f"(median of {shoot['propagate_n']}), final mass {shoot['table7_final_mass']:.1f} kg")
@@ -160,9 +174,10 @@ def print_table(rows: list[dict], shoot: dict) -> None:
               f"{shoot['cobyla_n']}), nfev {shoot['cobyla_nfev']}, converged "
               f"{shoot['cobyla_converged']}, m_p "
               f"{[round(m / 1e3, 3) for m in shoot['cobyla_propellant_mass']]} t")
-        ref = [r for r in rows if r["grid"] == "default" and r["transcription"] == "radau"]
+        ref = [r for r in rows if r["grid"] == "coarse" and r["transcription"] == "radau"
+               and r["plan"] == "guidance"]
         if ref:
-            print(f"  ratio COBYLA / Radau default-grid solve: "
+            print(f"  ratio COBYLA / Radau coarse-grid solve: "
                   f"{shoot['cobyla'] / ref[0]['solve']:.1f}")
 
 
@@ -170,23 +185,28 @@ def main(argv=None) -> dict:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true", help="fast smoke run")
     ap.add_argument("--repeats", type=int, default=3)
+    ap.add_argument("--plans", nargs="+", choices=PLANS, default=["guidance"],
+                    help="seed_ssto plans to run (default: guidance)")
     ap.add_argument("--json", help="write the raw figures to this file")
     args = ap.parse_args(argv)
 
     repeats = 1 if args.quick else args.repeats
-    configs = [("radau", "default")]
+    configs = [("radau", "coarse")]
     if not args.quick:
-        configs += [("gauss-lobatto", "default"), ("radau", "seed"), ("gauss-lobatto", "seed")]
+        configs += [("gauss-lobatto", "coarse"), ("radau", "seed"), ("gauss-lobatto", "seed")]
     t_import = time.perf_counter()
-    import launchtraj.ascent  # noqa: F401  (import time excluded from every figure)
-    print(f"import launchtraj.ascent: {time.perf_counter() - t_import:.2f} s")
+    import launchtraj.trajectory.solve  # noqa: F401  (import time excluded from every figure)
+    print(f"import launchtraj.trajectory.solve: {time.perf_counter() - t_import:.2f} s; "
+          f"{load_average()}")
     rows = []
-    for tx, grid in configs:
-        print(f"running {tx} / {grid} ...", flush=True)
-        rows.append(bench_collocation(tx, grid, repeats))
+    for plan in args.plans:
+        for tx, grid in configs:
+            print(f"running {plan} / {tx} / {grid} ...", flush=True)
+            rows.append(bench_collocation(tx, grid, repeats, plan))
     print("running shooting ...", flush=True)
     shoot = bench_shooting(repeats, cobyla=not args.quick)
     print_table(rows, shoot)
+    print(load_average())
     out = {"collocation": rows, "shooting": shoot}
     if args.json:
         with open(args.json, "w") as f:

@@ -16,6 +16,11 @@ REPEAT_LIMIT = 20.0
 """A configuration whose first run takes at least this long [s] is not repeated."""
 
 
+def load_average() -> str:
+    """The 1/5/15-minute load averages, printed with every benchmark (shared machines)."""
+    return "load average " + " / ".join(f"{x:.2f}" for x in os.getloadavg())
+
+
 def quiet():
     """Silence OpenMDAO's/Dymos' prints (coloring report, simulate banners) and warnings."""
     stack = contextlib.ExitStack()
