@@ -12,8 +12,11 @@ from typing import Literal
 
 from pydantic import Field, model_validator
 
-from launchtraj.constants import G0, SEA_LEVEL_PRESSURE
+import numpy as np
+
+from launchtraj.constants import SEA_LEVEL_PRESSURE
 from launchtraj.mission.base import Section
+from launchtraj.physics import propulsion
 
 
 class Engine(Section):
@@ -27,14 +30,23 @@ class Engine(Section):
     throttle_min: float = Field(1.0, ge=0.0, le=1.0, description=(
         "lowest throttle; 1: full throttle only (free-control phases may throttle down to it)"))
 
+    def _thrust(self, pressure_pa: float) -> dict:
+        """The thrust kernel (seed eq 6.22-6.23) at full throttle for all engines."""
+        inputs = {"throttle": np.array([1.0]), "engine_count": np.array([float(self.count)]),
+                  "mass_flow_max": np.array([self.mass_flow_max_kg_s]),
+                  "isp": np.array([self.isp_vacuum_s]),
+                  "nozzle_exit_area": np.array([self.nozzle_exit_area_m2]),
+                  "pressure": np.array([float(pressure_pa)])}
+        return propulsion.thrust(inputs, False)[0]
+
     @property
     def thrust_vacuum_n(self) -> float:
-        """Full-throttle vacuum thrust of all engines, G0 Isp n mdot [N] (seed eq 6.23)."""
-        return G0 * self.isp_vacuum_s * self.count * self.mass_flow_max_kg_s
+        """Full-throttle vacuum thrust of all engines [N] (seed eq 6.23)."""
+        return float(self._thrust(0.0)["thrust_vacuum"][0])
 
     def thrust_n(self, pressure_pa: float = SEA_LEVEL_PRESSURE) -> float:
-        """Full-throttle thrust of all engines at ambient pressure (seed eq 6.22) [N]."""
-        return self.thrust_vacuum_n - self.count * self.nozzle_exit_area_m2 * pressure_pa
+        """Full-throttle thrust of all engines at ambient pressure [N] (seed eq 6.22)."""
+        return float(self._thrust(pressure_pa)["thrust"][0])
 
 
 class Stage(Section):

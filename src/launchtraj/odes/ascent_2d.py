@@ -2,9 +2,8 @@
 
 import openmdao.api as om
 
-from launchtraj.components.eom.eom2d import Eom2DComp
-from launchtraj.components.path.angle_of_attack import AngleOfAttackComp
-from launchtraj.odes.forces import add_force_models, add_path_models, declare_force_options
+from launchtraj.odes.forces import declare_force_options
+from launchtraj.odes.wiring import ode_links
 
 
 class Ascent2DODE(om.Group):
@@ -19,7 +18,7 @@ class Ascent2DODE(om.Group):
     nozzle_exit_area, engine_count, reference_area, drag_coefficient_scale; throttle defaults
     to 1. No lift (seed section 6.4).
 
-    Path outputs (``odes.forces.add_path_models``): axial_acceleration [m/s**2] = (T - D)/m,
+    Path outputs (``odes.wiring.path_links``): axial_acceleration [m/s**2] = (T - D)/m,
     dynamic_pressure_angle_of_attack [Pa*rad] = q alpha, free_molecular_heat_flux [W/m**2] =
     0.5 rho v^3.
     """
@@ -32,18 +31,8 @@ class Ascent2DODE(om.Group):
         self.options.declare("guidance_options", types=dict, default={})
 
     def setup(self):
-        nn = self.options["num_nodes"]
-        planet = self.options["planet"]
-        add_force_models(self, nn, self.options)
-        guidance = self.options["guidance"]
-        if guidance is not None:
-            self.add_subsystem("guidance",
-                               guidance(num_nodes=nn, **self.options["guidance_options"]),
-                               promotes=["*"])
-        else:
-            self.add_subsystem("angle_of_attack", AngleOfAttackComp(num_nodes=nn),
-                               promotes=["*"])
+        opts = {k: self.options[k] for k in self.options if k != "num_nodes"}
         # lift (0 N) and throttle (1) keep their shared defaults (launchtraj.variables) unless
         # a phase connects them.
-        self.add_subsystem("eom", Eom2DComp(num_nodes=nn, planet=planet), promotes=["*"])
-        add_path_models(self, nn)
+        for link in ode_links("ascent_2d", self.options["num_nodes"], opts):
+            link.add_to(self)

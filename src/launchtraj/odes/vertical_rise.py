@@ -2,8 +2,8 @@
 
 import openmdao.api as om
 
-from launchtraj.components.eom.vertical_rise import VerticalRiseEomComp
-from launchtraj.odes.forces import add_force_models, add_path_models, declare_force_options
+from launchtraj.odes.forces import declare_force_options
+from launchtraj.odes.wiring import ode_links
 
 
 class VerticalRiseODE(om.Group):
@@ -17,7 +17,7 @@ class VerticalRiseODE(om.Group):
     Vehicle quantities are promoted inputs as in ``Ascent2DODE``; ``latitude`` (static, rad)
     is the launch-site latitude of the centripetal term. Throttle defaults to 1.
 
-    Path outputs as in ``Ascent2DODE`` (``odes.forces.add_path_models``), so every phase has
+    Path outputs as in ``Ascent2DODE`` (``odes.wiring.path_links``), so every phase has
     the same timeseries names: axial_acceleration [m/s**2] = (T - D)/m, free_molecular_heat_flux
     [W/m**2] = 0.5 rho v^3 and dynamic_pressure_angle_of_attack [Pa*rad], which is 0 here:
     thrust and velocity are both vertical, so no component gives ``angle_of_attack`` and that
@@ -30,9 +30,6 @@ class VerticalRiseODE(om.Group):
         declare_force_options(self.options)
 
     def setup(self):
-        nn = self.options["num_nodes"]
-        planet = self.options["planet"]
-        add_force_models(self, nn, self.options)
-        self.add_subsystem("eom", VerticalRiseEomComp(num_nodes=nn, planet=planet),
-                           promotes=["*"])
-        add_path_models(self, nn)
+        opts = {k: self.options[k] for k in self.options if k != "num_nodes"}
+        for link in ode_links("vertical_rise", self.options["num_nodes"], opts):
+            link.add_to(self)

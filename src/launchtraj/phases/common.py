@@ -9,12 +9,10 @@ import numpy as np
 
 from launchtraj.constants import EARTH, Planet
 
-STATE_UNITS = {"radius": "m", "longitude": "rad", "speed": "m/s",
-               "flight_path_angle": "rad", "mass": "kg"}
-"""Units of every state of the phase ODEs."""
+from launchtraj.odes.wiring import STATE_UNITS, STATES
 
-STATES_2D = ("radius", "longitude", "speed", "flight_path_angle", "mass")
-STATES_VERTICAL = ("radius", "speed", "mass")
+STATES_2D = STATES["ascent_2d"]
+STATES_VERTICAL = STATES["vertical_rise"]
 
 # Vehicle quantities every ODE takes as static inputs (seed table 4 plus the Cd scale factor).
 VEHICLE_PARAMETERS = {"isp": "s", "mass_flow_max": "kg/s", "nozzle_exit_area": "m**2",

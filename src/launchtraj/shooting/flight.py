@@ -136,21 +136,16 @@ def stage_rhs(mission, values: dict, coast: bool = False) -> AscentRHS:
     a coast: no engines) in the mission's models."""
     env = mission.environment
     aero = env.aerodynamics
-    table = aero.drag_table
-    if aero.drag == "constant":
-        from launchtraj.physics.aero_tables import DragCoefficientTable
-
-        cd = aero.drag_coefficient
-        table = DragCoefficientTable([0.0, 50.0], [cd, cd], source="constant Cd")
     vehicle = SingleStageVehicle(
         isp=values["isp"], mass_flow_max=values["mass_flow_max"],
         nozzle_exit_area=values["nozzle_exit_area"],
         engine_count=0.0 if coast else values["engine_count"],
-        reference_area=values["reference_area"], drag_table=table,
+        reference_area=values["reference_area"], drag_table=aero.drag_table,
         drag_coefficient_scale=values["drag_coefficient_scale"])
     atm = env.atmosphere.ode_options()
     return AscentRHS(vehicle, env.planet.planet, atm["atmosphere"],
-                     atmosphere_options=atm["atmosphere_options"])
+                     atmosphere_options=atm["atmosphere_options"],
+                     drag_coefficient=aero.drag_coefficient)
 
 
 def _design(spec, key):

@@ -1,0 +1,180 @@
+"""The wiring of every ODE, written once: which components, in which order, promoting what.
+
+``ode_links(kind, num_nodes, options)`` lists the ``Link``s of an ODE ('ascent_2d' or
+'vertical_rise'); the OpenMDAO ODE groups add them as subsystems (``odes.ascent_2d``,
+``odes.vertical_rise``) and the kernel right-hand sides of the shooting propagator and of the
+verification evaluate the same components' kernels in the same order (``KernelChain``). One
+list, two consumers: the collocation model and the explicit integration cannot disagree on
+how the models connect.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from launchtraj.components.aerodynamics.constant_drag_coefficient import (
+    ConstantDragCoefficientComp,
+)
+from launchtraj.components.aerodynamics.drag_coefficient import DragCoefficientComp
+from launchtraj.components.aerodynamics.drag_force import DragForceComp
+from launchtraj.components.aerodynamics.dynamic_pressure import DynamicPressureComp
+from launchtraj.components.atmosphere.exponential import ExponentialAtmosphereComp
+from launchtraj.components.atmosphere.mach import MachNumberComp
+from launchtraj.components.atmosphere.standard import StandardAtmosphereComp
+from launchtraj.components.eom.altitude import AltitudeComp
+from launchtraj.components.eom.eom2d import Eom2DComp
+from launchtraj.components.eom.vertical_rise import VerticalRiseEomComp
+from launchtraj.components.gravity.point_mass import PointMassGravityComp
+from launchtraj.components.path.angle_of_attack import AngleOfAttackComp
+from launchtraj.components.path.axial_acceleration import AxialAccelerationComp
+from launchtraj.components.path.dynamic_pressure_angle_of_attack import (
+    DynamicPressureAngleOfAttackComp,
+)
+from launchtraj.components.path.free_molecular_heat_flux import FreeMolecularHeatFluxComp
+from launchtraj.components.propulsion.mass_flow import MassFlowComp
+from launchtraj.components.propulsion.thrust import ThrustComp
+from launchtraj.variables import SHARED_INPUT_DEFAULTS
+
+STATES = {"ascent_2d": ("radius", "longitude", "speed", "flight_path_angle", "mass"),
+          "vertical_rise": ("radius", "speed", "mass")}
+"""The states of each ODE, in order (the vertical rise holds longitude and flight path)."""
+
+STATE_UNITS = {"radius": "m", "longitude": "rad", "speed": "m/s", "flight_path_angle": "rad",
+               "mass": "kg"}
+
+
+@dataclass(frozen=True)
+class Link:
+    """One subsystem of an ODE: its name, the component, what it promotes (None: all)."""
+
+    name: str
+    comp: object
+    promotes_inputs: tuple | None = None
+    promotes_outputs: tuple | None = None
+
+    def add_to(self, group):
+        if self.promotes_inputs is None and self.promotes_outputs is None:
+            group.add_subsystem(self.name, self.comp, promotes=["*"])
+        else:
+            group.add_subsystem(self.name, self.comp,
+                                promotes_inputs=list(self.promotes_inputs or ()),
+                                promotes_outputs=list(self.promotes_outputs or ()))
+
+
+def _air(nn, options) -> list[Link]:
+    """Atmosphere, Mach and Cd. With a Cd table the Mach number needs a speed of sound; the
+    exponential models give no temperature, so it comes from the standard atmosphere. With a
+    constant ``drag_coefficient`` neither is computed: Cd = drag_coefficient_scale * Cd."""
+    atmosphere = options["atmosphere"]
+    extra = dict(options["atmosphere_options"])
+    cd_const = options["drag_coefficient"]
+    links = []
+    if atmosphere == "standard":
+        atmos = StandardAtmosphereComp(num_nodes=nn, **extra)
+    else:
+        if cd_const is None:
+            links.append(Link("sound", StandardAtmosphereComp(num_nodes=nn), ("altitude",),
+                              ("speed_of_sound",)))
+        model = None if atmosphere == "exponential" else atmosphere[-1]
+        if model is None and not {"rho_ref", "h_scale"} <= set(extra):
+            raise ValueError("atmosphere 'exponential' needs atmosphere_options rho_ref and "
+                             f"h_scale (and optionally p_ref), got {sorted(extra)}")
+        atmos = ExponentialAtmosphereComp(num_nodes=nn, model=model, **extra)
+    links.append(Link("atmosphere", atmos))
+    if cd_const is None:
+        links.append(Link("mach", MachNumberComp(num_nodes=nn)))
+        links.append(Link("drag_coefficient",
+                          DragCoefficientComp(num_nodes=nn, table=options["drag_table"])))
+    else:
+        links.append(Link("drag_coefficient",
+                          ConstantDragCoefficientComp(num_nodes=nn, value=float(cd_const))))
+    return links
+
+
+def force_links(nn, options) -> list[Link]:
+    """Altitude, atmosphere, Cd, dynamic pressure, drag, thrust, mass flow, gravity."""
+    planet = options["planet"]
+    return [Link("altitude", AltitudeComp(num_nodes=nn, planet=planet)), *_air(nn, options),
+            Link("dynamic_pressure", DynamicPressureComp(num_nodes=nn)),
+            Link("drag", DragForceComp(num_nodes=nn)),
+            Link("thrust", ThrustComp(num_nodes=nn)),
+            Link("mass_flow", MassFlowComp(num_nodes=nn)),
+            Link("gravity", PointMassGravityComp(num_nodes=nn, planet=planet))]
+
+
+def path_links(nn) -> list[Link]:
+    """Axial acceleration, q alpha, free-molecular heat flux (``physics/path_quantities``);
+    after whatever gives the ODE its angle of attack (the vertical rise: none, so the input
+    keeps its shared default 0 and q alpha is 0)."""
+    return [Link("axial_acceleration", AxialAccelerationComp(num_nodes=nn)),
+            Link("dynamic_pressure_angle_of_attack",
+                 DynamicPressureAngleOfAttackComp(num_nodes=nn)),
+            Link("free_molecular_heat_flux", FreeMolecularHeatFluxComp(num_nodes=nn))]
+
+
+def ode_links(kind: str, nn: int, options: dict) -> list[Link]:
+    """The subsystems of the ODE ``kind`` in evaluation order.
+
+    'ascent_2d': seed eq 6.1-6.4 with the steering from ``options['guidance']`` (a guidance
+    component class, with ``guidance_options``) or, when None, ``pitch`` an input and the
+    angle of attack pitch - flight path. 'vertical_rise': seed eq 6.5's 1D rise.
+    """
+    links = force_links(nn, options)
+    planet = options["planet"]
+    if kind == "ascent_2d":
+        guidance = options.get("guidance")
+        if guidance is not None:
+            links.append(Link("guidance", guidance(num_nodes=nn,
+                                                   **options.get("guidance_options", {}))))
+        else:
+            links.append(Link("angle_of_attack", AngleOfAttackComp(num_nodes=nn)))
+        links.append(Link("eom", Eom2DComp(num_nodes=nn, planet=planet)))
+    elif kind == "vertical_rise":
+        links.append(Link("eom", VerticalRiseEomComp(num_nodes=nn, planet=planet)))
+    else:
+        raise ValueError(f"unknown ODE kind {kind!r}: 'ascent_2d' or 'vertical_rise'")
+    return links + path_links(nn)
+
+
+class KernelChain:
+    """The kernels of an ODE's links evaluated in order on plain arrays (no OpenMDAO run).
+
+    ``evaluate(values)`` takes the ODE's inputs by name (states, controls, vehicle quantities,
+    anything with a shared default may be left out) and returns every promoted variable.
+    ``rates(values)`` returns the state rates in ``STATES[kind]`` order, from the outputs
+    tagged as each state's rate (``Var.rate_of``).
+    """
+
+    def __init__(self, kind: str, options: dict):
+        self.kind = kind
+        self.links = ode_links(kind, 1, options)
+        self._steps = []
+        rate = {}
+        for link in self.links:
+            comp = link.comp
+            ins = [v.name for v in comp.inputs]
+            outs = [v.name for v in comp.outputs
+                    if link.promotes_outputs is None or v.name in link.promotes_outputs]
+            for v in comp.outputs:
+                if v.rate_of:
+                    rate[v.rate_of] = v.name
+            self._steps.append((comp.kernel, ins, outs))
+        self.rate_names = [rate[s] for s in STATES[kind]]
+        self.defaults = {name: np.atleast_1d(np.asarray(val, dtype=float))
+                         for name, (_, val) in SHARED_INPUT_DEFAULTS.items()
+                         if np.ndim(val) == 0}
+
+    def evaluate(self, values: dict) -> dict:
+        env = dict(self.defaults)
+        env.update(values)
+        for kernel, ins, outs in self._steps:
+            out, _ = kernel({n: env[n] for n in ins}, False)
+            for n in outs:
+                env[n] = out[n]
+        return env
+
+    def rates(self, values: dict) -> np.ndarray:
+        env = self.evaluate(values)
+        return np.array([float(np.ravel(env[n])[0]) for n in self.rate_names])
