@@ -129,3 +129,30 @@ def test_without_fairing_or_drops():
     inputs = {meta["prom_name"] for _, meta in prob.model.list_inputs(out_stream=None,
                                                                       prom_name=True)}
     assert "fairing_mass" not in inputs
+
+
+# An impulsive circularization by stage b after the ascent: the rocket equation at its Isp.
+CIRCULARIZE = dict(ONE_DROP, circularization_delta_v=58.6, circularization_stage="b")
+
+
+def test_partials_with_an_impulsive_circularization():
+    inputs = dict(_physical_inputs(RNG), **{"b:isp": seeded(RNG, 330.0, 350.0, 1)})
+    assert_partials(PartialsCase(MassBudgetComp, inputs, CIRCULARIZE, "circularize"))
+
+
+def test_circularization_propellant_is_the_rocket_equation():
+    prob = om.Problem(reports=False)
+    prob.model.add_subsystem("budget", MassBudgetComp(**CIRCULARIZE), promotes=["*"])
+    prob.setup()
+    for name, val in HAND.items():
+        prob.set_val(name, val, units="kg")
+    prob.set_val("b:isp", 340.0, units="s")
+    prob.run_model()
+    # m_f (1 - exp(-dv / (g0 Isp))) with m_f = 9 100 kg, dv = 58.6 m/s, Isp = 340 s:
+    # exp(-58.6 / 3334.261) = 0.982576..., so 9 100 x 0.017424 = 158.56 kg
+    burn = 9_100.0 * (1.0 - np.exp(-58.6 / (9.80665 * 340.0)))
+    assert prob.get_val("circularization_propellant")[0] == pytest.approx(burn, rel=1e-12)
+    assert 158.0 < burn < 159.0
+    # stage b burned 59 900 kg in the ascent and the circularization on top
+    assert prob.get_val("b:propellant_used")[0] == pytest.approx(59_900.0 + burn, rel=1e-12)
+    assert prob.get_val("b:propellant_margin")[0] == pytest.approx(100.0 - burn, rel=1e-12)

@@ -50,10 +50,16 @@ class Target(Section):
     altitude_m: float | None = Field(None, description="circular orbit altitude")
     perigee_altitude_m: float | None = Field(None, description="perigee altitude")
     apogee_altitude_m: float | None = Field(None, description="apogee altitude")
+    circularization: Literal["none", "impulsive"] = Field("none", description=(
+        "perigee_apogee: 'impulsive' adds an impulsive circularization burn at the apogee by "
+        "the last stage (its propellant from the rocket equation); a finite burn is a plan "
+        "with a 'transfer' end, a coast to the apoapsis and a burn ending on the orbit"))
 
     @model_validator(mode="after")
     def _complete(self):
         if self.kind == "circular":
+            if self.circularization != "none":
+                raise ValueError("circularization applies to perigee_apogee targets")
             if self.altitude_m is None:
                 raise ValueError("kind = 'circular' needs altitude_m")
             if self.perigee_altitude_m is not None or self.apogee_altitude_m is not None:
@@ -65,6 +71,10 @@ class Target(Section):
             if self.altitude_m is not None:
                 raise ValueError("kind = 'perigee_apogee' takes perigee_altitude_m and "
                                  "apogee_altitude_m, not altitude_m")
+            if self.circularization == "impulsive" and \
+                    self.apogee_altitude_m == self.perigee_altitude_m:
+                raise ValueError("circularization = 'impulsive' of a circular orbit does "
+                                 "nothing: use kind = 'circular'")
             if self.apogee_altitude_m < self.perigee_altitude_m:
                 raise ValueError(f"apogee_altitude_m ({self.apogee_altitude_m}) is below "
                                  f"perigee_altitude_m ({self.perigee_altitude_m})")
@@ -94,6 +104,13 @@ class Target(Section):
         a = 0.5 * (r_p + r_a)
         v = math.sqrt(planet.mu * (2.0 / r - 1.0 / a))
         return {"radius": r, "speed": v - planet.rotation_rate * r, "flight_path_angle": 0.0}
+
+    def circularization_delta_v(self, planet) -> float:
+        """Inertial delta-v [m/s] of the burn at the apogee that circularizes the orbit:
+        sqrt(mu / r_a) - v_a, v_a from vis-viva."""
+        apo = self.insertion(planet, "apogee")
+        v_apo = apo["speed"] + planet.rotation_rate * apo["radius"]
+        return math.sqrt(planet.mu / apo["radius"]) - v_apo
 
     def circular_at_apogee(self) -> Target:
         """The circular orbit at this target's apogee (after a circularization burn)."""

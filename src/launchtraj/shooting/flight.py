@@ -33,6 +33,7 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 from launchtraj.mission.design import DESIGN_PARAMETERS, resolved
+from launchtraj.mission.orbits import final_target
 from launchtraj.physics import orbit
 from launchtraj.shooting.rhs import AscentRHS, PitchLaw
 from launchtraj.shooting.vehicle import SingleStageVehicle
@@ -304,9 +305,7 @@ def _end_events(mission, spec, rhs, t0, t_burnout):
     if end == "apoapsis":
         return [_event(lambda t, y: np.sin(y[3]), -1.0)], t0 + 3.0e4
     if end in ("transfer", "orbit"):
-        target = mission.target
-        if end == "orbit" and any(p.end == "transfer" for p in mission.plan.phases):
-            target = target.circular_at_apogee()
+        target = final_target(mission) if end == "orbit" else mission.target
         a = pl.radius + 0.5 * (target.perigee_altitude + target.apogee_altitude)
 
         def energy(t, y):

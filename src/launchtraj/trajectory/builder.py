@@ -16,6 +16,7 @@ import dymos as dm
 import numpy as np
 
 from launchtraj.mission.design import resolved
+from launchtraj.mission.orbits import final_target
 from launchtraj.phases.builders import PHASE_BUILDERS
 from launchtraj.phases.common import (
     STATES_2D,
@@ -194,9 +195,7 @@ def _end(traj, phases, mission, i, spec):
         phase.add_boundary_constraint("flight_path_angle", loc="final", equals=0.0,
                                       units="rad", ref=1.0e-2)
     elif end in ("transfer", "orbit"):
-        target = mission.target
-        if end == "orbit" and any(p.end == "transfer" for p in mission.plan.phases):
-            target = target.circular_at_apogee()
+        target = final_target(mission) if end == "orbit" else mission.target
         ins = target.insertion(mission.planet)
         for state, ref in (("radius", 1.0e3), ("speed", 10.0), ("flight_path_angle", 1.0e-2)):
             phase.add_boundary_constraint(state, loc="final", equals=ins[state],

@@ -28,6 +28,7 @@ from __future__ import annotations
 
 import openmdao.api as om
 
+from launchtraj.mission.orbits import impulsive_delta_v
 from launchtraj.phases.common import VEHICLE_PARAMETERS
 from launchtraj.shooting.flight import guess_flight
 from launchtraj.trajectory.builder import build_trajectory, stage_parameter
@@ -71,11 +72,15 @@ class MissionTrajectoryGroup(om.Group):
         burns = {s: [p.name for p in m.plan.phases_of(s)] for s in stages}
         drops = [(d.after, d.stages, d.fairing) for d in m.drops()]
         fairing = m.vehicle.fairing is not None
-        self.add_subsystem("mass_budget", MassBudgetComp(phases=names, burns=burns, drops=drops,
-                                                         fairing=fairing),
-                           promotes_inputs=["*:dry_mass", "*:propellant_mass", "payload_mass",
-                                            *(["fairing_mass"] if fairing else [])],
-                           promotes_outputs=["*"])
+        dv = impulsive_delta_v(m)
+        last_stage = [p.stage for p in m.plan.phases if p.stage][-1]
+        self.add_subsystem("mass_budget", MassBudgetComp(
+            phases=names, burns=burns, drops=drops, fairing=fairing,
+            circularization_delta_v=float(dv), circularization_stage=last_stage),
+            promotes_inputs=["*:dry_mass", "*:propellant_mass", "payload_mass",
+                             *(["fairing_mass"] if fairing else []),
+                             *([stage_input(last_stage, "isp")] if dv > 0.0 else [])],
+            promotes_outputs=["*"])
         for p in names:
             ts = f"traj.{p}.timeseries.mass"
             end = timeseries_length(traj, p) - 1

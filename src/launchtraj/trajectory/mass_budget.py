@@ -12,13 +12,23 @@ from the timeseries), the stage inputs dry_s and load_s, the payload and the fai
     propellant_margin_s   = load_s - used_s         (= 0 at burnout, >= 0 otherwise)
     total_propellant_mass = sum_s load_s
 
-A stage that separates with propellant left drops it with its dry mass. Every relation is
-linear, so the partials are constants declared with ``val``.
+With an impulsive circularization of delta-v dv after the ascent (``circularization_delta_v``)
+the last stage also burns, by the rocket equation at its vacuum Isp,
+
+    circularization_propellant = mf_last (1 - exp(-dv / (G0 isp_last)))
+
+which counts in that stage's used propellant.
+
+A stage that separates with propellant left drops it with its dry mass. Every relation but
+the circularization is linear: constant partials declared with ``val``.
 """
 
 from __future__ import annotations
 
+import numpy as np
 import openmdao.api as om
+
+from launchtraj.constants import G0
 
 
 def stage_input(stage: str, quantity: str) -> str:
@@ -41,6 +51,10 @@ class MassBudgetComp(om.ExplicitComponent):
         self.options.declare("burns", types=dict)
         self.options.declare("drops", types=(list, tuple), default=())
         self.options.declare("fairing", types=bool, default=False)
+        self.options.declare("circularization_delta_v", types=float, default=0.0,
+                             desc="impulsive circularization after the ascent [m/s] (0: none)")
+        self.options.declare("circularization_stage", types=str, default="",
+                             desc="the stage that circularizes (the last to burn)")
 
     def setup(self):
         o = self.options
@@ -55,6 +69,11 @@ class MassBudgetComp(om.ExplicitComponent):
             self.add_input(stage_input(s, "propellant_mass"), val=1.0e5, units="kg",
                            desc=f"propellant load of stage {s}")
         self.add_input("payload_mass", val=0.0, units="kg", desc="payload mass")
+        if self._circularizes:
+            self.add_input(stage_input(self._last_stage, "isp"), val=300.0, units="s",
+                           desc="vacuum Isp of the stage that circularizes")
+            self.add_output("circularization_propellant", val=0.0, units="kg",
+                            desc="propellant of the impulsive circularization (rocket equation)")
         if o["fairing"]:
             self.add_input("fairing_mass", val=1.0e3, units="kg", desc="fairing mass")
         self.add_output("gross_liftoff_mass", val=1.0e5, units="kg",
@@ -75,6 +94,22 @@ class MassBudgetComp(om.ExplicitComponent):
                             desc=f"propellant burned by stage {s}")
         self._declare()
 
+    @property
+    def _circularizes(self) -> bool:
+        return self.options["circularization_delta_v"] > 0.0
+
+    @property
+    def _last_stage(self) -> str:
+        return self.options["circularization_stage"]
+
+    def _burn(self, inputs):
+        """(propellant, d/d final mass, d/d isp) of the impulsive circularization."""
+        dv = self.options["circularization_delta_v"]
+        mf = inputs[f"final_mass:{self.options['phases'][-1]}"]
+        isp = inputs[stage_input(self._last_stage, "isp")]
+        e = np.exp(-dv / (G0 * isp))
+        return mf * (1.0 - e), 1.0 - e, -mf * e * dv / (G0 * isp ** 2)
+
     def _declare(self):
         o = self.options
         dp = self.declare_partials
@@ -94,6 +129,13 @@ class MassBudgetComp(om.ExplicitComponent):
                                   (f"{s}:propellant_used", 1.0)):
                     dp(out, f"initial_mass:{p}", val=sign)
                     dp(out, f"final_mass:{p}", val=-sign)
+        if self._circularizes:
+            s, last = self._last_stage, f"final_mass:{phases[-1]}"
+            isp = stage_input(s, "isp")
+            for name in (last, isp):
+                dp("circularization_propellant", name)
+                dp(f"{s}:propellant_margin", name)
+                dp(f"{s}:propellant_used", name)
         for k, stages, fairing in o["drops"]:
             out = f"drop_error:{k}"
             coef = {f"initial_mass:{phases[k + 1]}": 1.0, f"final_mass:{phases[k]}": -1.0}
@@ -122,6 +164,10 @@ class MassBudgetComp(om.ExplicitComponent):
         outputs["liftoff_mass_error"] = inputs[f"initial_mass:{phases[0]}"] - glow
         outputs["total_propellant_mass"] = sum(load.values())
         outputs["delivered_payload_mass"] = inputs["payload_mass"]
+        if self._circularizes:
+            burn = self._burn(inputs)[0]
+            outputs["circularization_propellant"] = burn
+            used[self._last_stage] = used[self._last_stage] + burn
         for s in o["burns"]:
             outputs[f"{s}:propellant_margin"] = load[s] - used[s]
             outputs[f"{s}:propellant_used"] = used[s]
@@ -129,3 +175,18 @@ class MassBudgetComp(om.ExplicitComponent):
             err = inputs[f"initial_mass:{phases[k + 1]}"] - inputs[f"final_mass:{phases[k]}"]
             err = err + sum(dry[s] + load[s] - used[s] for s in stages)
             outputs[f"drop_error:{k}"] = err + (fairing if dropped_fairing else 0.0)
+
+    def compute_partials(self, inputs, partials):
+        if not self._circularizes:
+            return
+        s, last = self._last_stage, self.options["phases"][-1]
+        mf, isp = f"final_mass:{last}", stage_input(s, "isp")
+        _, d_mf, d_isp = self._burn(inputs)
+        # used_s = sum over its phases of (m0 - mf) + burn: -1 from the last phase if it burns s
+        linear = -1.0 if last in self.options["burns"][s] else 0.0
+        partials["circularization_propellant", mf] = d_mf
+        partials["circularization_propellant", isp] = d_isp
+        partials[f"{s}:propellant_used", mf] = linear + d_mf
+        partials[f"{s}:propellant_used", isp] = d_isp
+        partials[f"{s}:propellant_margin", mf] = -(linear + d_mf)
+        partials[f"{s}:propellant_margin", isp] = -d_isp

@@ -14,6 +14,7 @@ import warnings
 import numpy as np
 import openmdao.api as om
 
+from launchtraj.mission.orbits import final_target
 from launchtraj.solvers import make_driver, settings
 from launchtraj.trajectory.group import OBJECTIVES, MissionTrajectoryGroup
 from launchtraj.trajectory.guess import set_flight_guess
@@ -133,10 +134,7 @@ def solve(mission, transcription="radau", order: int = 3, segments_factor: float
     phases = phase_table(prob, mission)
     last = phases[mission.plan.names[-1]]
     final = {k[:-4]: v for k, v in last.items() if k.endswith("_end")}
-    target = mission.target
-    if any(p.end == "transfer" for p in mission.plan.phases):
-        target = target.circular_at_apogee()
-    ins = target.insertion(mission.planet)
+    ins = final_target(mission).insertion(mission.planet)
     errors = {k: final[k] - ins[k] for k in CONVERGED_TOLERANCES}
     within = all(abs(errors[k]) <= tol for k, tol in CONVERGED_TOLERANCES.items())
     violation = settings.constraint_violation(drv)

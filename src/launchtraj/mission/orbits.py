@@ -1,0 +1,28 @@
+"""Which orbit the ascent ends on, and what is burned after it: read from target and plan.
+
+A plan with a 'transfer' end flies the circularization itself (a coast to the apoapsis and a
+burn): its last phase ends on the circular orbit at the target's apogee. Otherwise the last
+phase ends at the target's perigee, and ``circularization = 'impulsive'`` adds the apogee burn
+in the mass budget.
+"""
+
+from __future__ import annotations
+
+
+def flies_transfer(mission) -> bool:
+    """The plan has a phase ending on the transfer orbit (a finite circularization)."""
+    return any(p.end == "transfer" for p in mission.plan.phases)
+
+
+def final_target(mission):
+    """The ``Target`` the last ascent phase ends on."""
+    t = mission.target
+    return t.circular_at_apogee() if flies_transfer(mission) else t
+
+
+def impulsive_delta_v(mission) -> float:
+    """Delta-v [m/s] of the impulsive circularization after the ascent (0: none)."""
+    t = mission.target
+    if t.kind != "perigee_apogee" or t.circularization != "impulsive":
+        return 0.0
+    return t.circularization_delta_v(mission.planet)
