@@ -1,8 +1,9 @@
 """COBYLA optimization of the seed's design vector (seed sections 6.8 and 7.1).
 
 Design vector (seed eq 6.32) ``DesignParameters``, normalized to [0, 1] by the bounds of seed
-table 5 (``DESIGN_BOUNDS``). Objective: the propellant mass m_p (seed eq 6.33: with burnout
-at propellant exhaustion J = m(t_f) - m_e = m_p), normalized the same way. Constraints: the
+table 5 (``DESIGN_BOUNDS``: the declared bounds of ``launchtraj.mission.design`` with table 5's
+decay duration and propellant mass). Objective: the propellant mass m_p (seed eq 6.33: with
+burnout at propellant exhaustion J = m(t_f) - m_e = m_p), normalized the same way. Constraints: the
 final radius, relative speed and flight-path angle within tolerances of their targets, each as
 two one-sided inequalities scaled by the tolerance (seed eq 6.40: c_i >= 0)::
 
@@ -21,8 +22,10 @@ import numpy as np
 from scipy.optimize import minimize
 
 from launchtraj.constants import EARTH, Planet
+from launchtraj.mission.design import DESIGN_PARAMETERS
 from launchtraj.shooting.propagate import (
     DEG,
+    DESIGN_KEYS,
     SEED_TABLE5_GUESS,
     DesignParameters,
     ShootingHistory,
@@ -31,17 +34,31 @@ from launchtraj.shooting.propagate import (
 from launchtraj.shooting.rhs import AscentRHS
 from launchtraj.shooting.vehicle import SEED_SSTO, SingleStageVehicle
 
-DESIGN_BOUNDS = np.array([
-    [150.0, 300.0],                 # h_lo [m]
-    [0.1 * DEG, 8.0 * DEG],         # delta_theta_lpo [rad]
-    [1.0, 40.0],                    # delta_t_lpo [s]
-    [1.0, 25.0],                    # delta_t_edp [s]
-    [-1.0, 1.0],                    # xi [-]
-    [-60.0 * DEG, 60.0 * DEG],      # delta_theta_btl [rad]
-    [-50.0 * DEG, 60.0 * DEG],      # theta_btl_f [rad]
-    [370.0e3, 800.0e3],             # m_p [kg]
-])
-"""Bounds of seed table 5 in SI units, rows in the order of ``DesignParameters.NAMES``."""
+SEED_TABLE5_UPPER = {"decay_duration_s": 25.0}
+"""Where seed table 5 bounds a declared parameter differently from the declaration
+(``launchtraj.mission.design``, which takes the 80 s of the seed's pseudospectral run for the
+decay duration): the seed's shooting keeps table 5's 25 s."""
+
+SEED_TABLE5_PROPELLANT_BOUNDS_KG = (370.0e3, 800.0e3)
+"""Propellant mass bounds of seed table 5 [kg] (the stage's, not a declared parameter)."""
+
+
+def design_bounds(upper: dict | None = None, propellant=SEED_TABLE5_PROPELLANT_BOUNDS_KG):
+    """Bounds (8, 2) of the design vector in SI units, rows in the order of
+    ``DesignParameters.NAMES``: the declared bounds (``upper`` replacing upper bounds, in the
+    keys' units), then ``propellant``."""
+    upper = upper or {}
+    rows = []
+    for key in DESIGN_KEYS:
+        p = DESIGN_PARAMETERS[key]
+        rows.append([p.lower * p.factor, upper.get(key, p.upper) * p.factor])
+    return np.array([*rows, list(propellant)], dtype=float)
+
+
+DESIGN_BOUNDS = design_bounds(SEED_TABLE5_UPPER)
+"""Bounds of seed table 5 in SI units, rows in the order of ``DesignParameters.NAMES``: the
+declaration's, with table 5's decay duration and propellant mass bounds."""
+
 
 @dataclass(frozen=True)
 class FinalConditions:
@@ -95,6 +112,7 @@ class ShootingResult:
     design : best DesignParameters. final_state : its final state (SI). constraints : the six
     constraint values at the optimum (>= -catol feasible). wall_time [s]. history : its propagation.
     evaluations : (m_p [kg], max constraint violation) per evaluation.
+    status : COBYLA's status code. x : the optimum's normalized design vector (in [0, 1]).
     """
 
     converged: bool
@@ -108,15 +126,22 @@ class ShootingResult:
     wall_time: float
     history: ShootingHistory
     evaluations: list = field(default_factory=list)
+    status: int | None = None
+    x: np.ndarray | None = None
 
 
 def to_normalized(design: DesignParameters, bounds=DESIGN_BOUNDS) -> np.ndarray:
     return (design.as_array() - bounds[:, 0]) / (bounds[:, 1] - bounds[:, 0])
 
 
+def from_normalized_x(x) -> np.ndarray:
+    """The normalized vector as evaluated (clipped to [0, 1])."""
+    return np.clip(np.asarray(x, dtype=float), 0.0, 1.0)
+
+
 def from_normalized(x, bounds=DESIGN_BOUNDS) -> DesignParameters:
     # PRIMA's COBYLA may step slightly outside the bounds: evaluate at the clipped point.
-    x = np.clip(np.asarray(x, dtype=float), 0.0, 1.0)
+    x = from_normalized_x(x)
     return DesignParameters.from_array(bounds[:, 0] + x * (bounds[:, 1] - bounds[:, 0]))
 
 
@@ -124,7 +149,8 @@ def optimize(initial: DesignParameters = SEED_TABLE5_GUESS,
              vehicle: SingleStageVehicle = SEED_SSTO, planet: Planet = EARTH,
              target: FinalConditions | None = None, bounds=DESIGN_BOUNDS,
              maxiter: int = 1000, rhobeg: float = 0.05, tol: float = 1e-4,
-             catol: float = 1e-3, propagate_options: dict | None = None) -> ShootingResult:
+             catol: float = 1e-3, propagate_options: dict | None = None,
+             rhs: AscentRHS | None = None, callback=None) -> ShootingResult:
     """Minimize m_p subject to the final conditions with COBYLA (scipy, PRIMA implementation).
 
     Parameters
@@ -142,11 +168,18 @@ def optimize(initial: DesignParameters = SEED_TABLE5_GUESS,
         Accepted constraint violation, in units of each tolerance (COBYLA's ``catol`` too).
     propagate_options : dict
         Keyword arguments for ``propagate`` (e.g. ``max_step``, ``gravity_turn_altitude``).
+    rhs : AscentRHS, optional
+        The right-hand sides to fly with (default: ``vehicle`` in ``planet`` with
+        ``propagate_options['atmosphere_model']``); a mission's models need their own.
+    callback : callable, optional
+        Called as ``callback(count, design, final_state, constraints)`` after every new
+        trajectory evaluation (progress reports).
     """
     target = target or FinalConditions.circular_orbit(planet=planet)
     opts = {"dense_output": False, **(propagate_options or {})}
     opts["raise_on_failure"] = False
-    rhs = AscentRHS(vehicle, planet, opts.pop("atmosphere_model", "standard"))
+    model = opts.pop("atmosphere_model", "standard")
+    rhs = rhs or AscentRHS(vehicle, planet, model)
     bounds = np.asarray(bounds, dtype=float)
     span = bounds[7, 1] - bounds[7, 0]
     cache: dict = {}
@@ -163,6 +196,8 @@ def optimize(initial: DesignParameters = SEED_TABLE5_GUESS,
             cache.clear()
             cache[key] = (design, hist, c)
             evaluations.append((design.m_p, float(max(0.0, -c.min()))))
+            if callback is not None:
+                callback(len(evaluations), design, hist.final_state, c)
         return cache[key]
 
     def objective(x):
@@ -184,4 +219,5 @@ def optimize(initial: DesignParameters = SEED_TABLE5_GUESS,
                           constraints_satisfied=feasible, message=str(res.message),
                           nfev=len(evaluations), design=design,
                           final_state=hist.final_state, constraints=c, wall_time=wall,
-                          history=hist, evaluations=evaluations)
+                          history=hist, evaluations=evaluations,
+                          status=int(getattr(res, "status", -1)), x=from_normalized_x(res.x))

@@ -26,6 +26,7 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 from launchtraj.constants import EARTH, Planet
+from launchtraj.mission.design import DESIGN_PARAMETERS
 from launchtraj.physics import orbit
 from launchtraj.shooting.rhs import STATES_2D, AscentRHS, PitchLaw
 from launchtraj.shooting.vehicle import SEED_SSTO, SingleStageVehicle
@@ -39,12 +40,21 @@ PHASE_NAMES = ("vertical_liftoff", "linear_pitch_over", "exponential_decay", "gr
                "bilinear_tangent")
 
 
+DESIGN_KEYS = tuple(DESIGN_PARAMETERS)
+"""The guidance design parameters of seed eq 6.32 as declared (``launchtraj.mission.design``,
+in the equation's order), the first seven entries of the shooting's design vector."""
+
+SEED_TABLE7_PROPELLANT_KG = 438.4e3
+"""The propellant mass of the seed's table 7 optimum (the eighth entry, the stage's)."""
+
+
 @dataclass(frozen=True)
 class DesignParameters:
     """Design vector of seed eq 6.32, SI units (angles in rad).
 
     h_lo [m], delta_theta_lpo [rad] (> 0 tilts downrange), delta_t_lpo [s], delta_t_edp [s],
-    xi [-], delta_theta_btl [rad], theta_btl_f [rad], m_p [kg].
+    xi [-], delta_theta_btl [rad], theta_btl_f [rad], m_p [kg]: the declared parameters
+    ``DESIGN_KEYS`` (their units and SI factors from the declaration), then the propellant mass.
     """
 
     h_lo: float
@@ -58,7 +68,9 @@ class DesignParameters:
 
     NAMES = ("h_lo", "delta_theta_lpo", "delta_t_lpo", "delta_t_edp", "xi", "delta_theta_btl",
              "theta_btl_f", "m_p")
-    _SEED_UNITS = (1.0, DEG, 1.0, 1.0, 1.0, DEG, DEG, 1e3)
+    KEYS = (*DESIGN_KEYS, "propellant_mass_kg")
+    """The declaration's key of each name (the last: the stage's propellant mass)."""
+    _SEED_UNITS = (*(DESIGN_PARAMETERS[k].factor for k in DESIGN_KEYS), 1e3)
 
     @classmethod
     def from_seed_units(cls, h_lo, delta_theta_lpo, delta_t_lpo, delta_t_edp, xi,
@@ -80,12 +92,16 @@ class DesignParameters:
         return cls(*(float(v) for v in x))
 
 
+assert len(DesignParameters.NAMES) == len(DesignParameters.KEYS), "eq 6.32 has 8 entries"
+
 SEED_TABLE5_GUESS = DesignParameters.from_seed_units(222.45, 1.47, 20.32, 18.4, -0.01, -1.66,
                                                      -33.56, 472.6)
-"""Initial guess of seed table 5."""
-SEED_TABLE7_OPTIMUM = DesignParameters.from_seed_units(212.8, 1.77, 25.33, 20.0, -0.01, 0.9,
-                                                       -36.4, 438.4)
-"""Optimum of seed table 7 (found with the seed's own drag and atmosphere data)."""
+"""Initial guess of seed table 5 (the seed's shooting start; the declaration's starting values
+are table 7's)."""
+SEED_TABLE7_OPTIMUM = DesignParameters.from_seed_units(
+    *(DESIGN_PARAMETERS[k].default for k in DESIGN_KEYS), SEED_TABLE7_PROPELLANT_KG / 1e3)
+"""Optimum of seed table 7 (found with the seed's own drag and atmosphere data): the declared
+starting values of ``launchtraj.mission.design`` and table 7's propellant mass."""
 
 
 class ShootingFailure(RuntimeError):
