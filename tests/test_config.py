@@ -1,86 +1,124 @@
-"""Mission config files: the broken-config corpus, the seed SSTO and benchmark P1 configs."""
+"""Mission files (launchtraj.mission.files): the broken-file corpus, the seed SSTO and benchmark
+P1 files against their presets, located messages (file and key, the closest valid key, no
+placeholder), what only a file can get wrong (drag table, IPOPT options, single shooting), the
+check() and warnings() entry points."""
 
-import dataclasses
 import math
 import re
 from pathlib import Path
 
 import pytest
+from pydantic import ValidationError
 
-from launchtraj.config import (
-    ConfigError,
-    check,
-    from_dict,
-    ideal_delta_v,
-    load,
-    loads,
-    required_delta_v,
+from launchtraj.constants import EARTH
+from launchtraj.mission import presets
+from launchtraj.mission.checks import (
+    FLYABLE_LIFTOFF_THRUST_TO_WEIGHT,
+    flyable_delta_v,
+    warnings,
 )
-from launchtraj.config.schema import DESIGN_PARAMETERS, SECTION_KEYS
-from launchtraj.constants import EARTH, G0
+from launchtraj.mission.errors import ConfigError
+from launchtraj.mission.files import MissionFile, SolverSettings, check, load, loads
 from launchtraj.physics.aero_tables import DEFAULT_DRAG_TABLE_PATH
 
+ROOT = Path(__file__).parents[1]
 CONFIGS = Path(__file__).parent / "data" / "configs"
 BAD = CONFIGS / "bad"
-DOCS = Path(__file__).parents[1] / "docs" / "config.md"
+SEED = ROOT / "examples" / "ssto_seed"
 
-# file -> (number of messages, substrings that must all appear in one of them: key path, reason)
+G0 = 9.80665  # standard gravity [m/s^2], written out: the reference must not be the library's
+MU, RE = 3.986004e14, 6378.135e3  # the seed's Earth (section 6.2)
+T_SL = G0 * 400.0 * 1990.0 - 10.0 * 101325.0  # seed engine at sea level: 6 792 843 N
+
+# file -> (number of messages, substrings that must all appear in one of them: key path, value,
+# reason). Files whose mistake the older format had and this one cannot express were replaced
+# by the closest mistake of this format (their DEFECT line says which).
 BAD_CASES = {
-    "unknown_key": (2, ["stages[0].engine.isp_vaccum_s", 'did you mean "isp_vacuum_s"']),
-    "wrong_type_string": (1, ['stages[0].engine.isp_vacuum_s = "400"', "expected a number",
-                              "got a string"]),
-    "float_count": (1, ["stages[0].engine.count = 1.5", "expected an integer", "got a float"]),
-    "bool_number": (1, ["stages[0].reference_area_m2 = true", "expected a number",
-                        "got a boolean"]),
-    "missing_required": (1, ["stages[0].engine.mass_flow_max_kg_s", "missing required key"]),
-    "negative_dry_mass": (1, ["stages[0].dry_mass_kg = -35000.0", "must be > 0"]),
-    "zero_isp": (1, ["stages[0].engine.isp_vacuum_s = 0.0", "must be > 0", "specific impulse"]),
-    "zero_mass_flow": (1, ["stages[0].engine.mass_flow_max_kg_s = 0.0", "must be > 0"]),
-    "negative_area": (1, ["stages[0].engine.nozzle_exit_area_m2 = -10.0", "must be >= 0"]),
-    "throttle_min_above_one": (1, ["stages[0].engine.throttle_min = 1.5", "must be <= 1"]),
-    "dry_above_gross": (1, ["stages[0].gross_mass_kg = 30000.0", "inconsistent masses",
-                            "dry mass 35000 kg is not below the gross mass"]),
-    "inconsistent_masses": (1, ["stages[0].gross_mass_kg = 500000.0", "inconsistent masses",
-                                "507600 kg"]),
-    "target_below_80km": (1, ["target.altitude_m = 60000.0", "below 80 km", "no orbit"]),
-    "target_below_surface": (1, ["target.altitude_m = -1000.0", "below the surface"]),
-    "eccentricity_hyperbolic": (1, ["target.eccentricity = 1.2", "must be < 1"]),
-    "key_not_for_kind": (1, ["target.eccentricity = 0.01", 'not used with kind = "circular"']),
-    "inclination_below_latitude": (1, ["target.inclination_deg = 28.5", "unreachable",
-                                       "latitude_deg = 45", "dogleg"]),
-    "latitude_out_of_range": (1, ["launch_site.latitude_deg = 95.0", "must be <= 90"]),
-    "launch_altitude_nonzero": (1, ["launch_site.altitude_m = 1500.0", "must be 0"]),
-    "empty_phase_plan": (1, ["plan.phases = []", "empty phase plan"]),
-    "unknown_phase": (1, ["plan.phases = ", 'unknown phase "gravity_trun"',
-                          'did you mean "gravity_turn"']),
-    "unknown_plan_kind": (1, ['plan.kind = "guidence"', 'did you mean "guidance"']),
-    "pad_without_liftoff": (1, ["plan.vertical_liftoff = false", "vertical lift-off phase"]),
-    "gravity_turn_above_target": (1, ["plan.gravity_turn_end_altitude_m = 250000.0",
-                                      "cannot reach orbit"]),
-    "delta_v_too_small": (1, ["stages: cannot reach orbit", "ideal delta-v 5538 m/s",
-                              "8519 m/s needed"]),
-    "missing_drag_table": (1, ['aerodynamics.drag_table = "tables/no_such_table.csv"',
-                               "not found"]),
-    "nonmonotone_drag_table": (1, ['aerodynamics.drag_table = "tables/nonmonotone_mach.csv"',
-                                   "nonmonotone_mach.csv, line 6", "strictly increasing"]),
-    "negative_sea_level_thrust": (1, ["stages[0].engine.nozzle_exit_area_m2 = 80.0",
-                                      "cannot lift off", "sea-level thrust -299907 N"]),
-    "thrust_to_weight_below_one": (1, ["stages[0]: vehicle cannot lift off",
-                                       "thrust-to-weight ratio 0.8303 <= 1"]),
-    "unknown_atmosphere": (1, ['atmosphere.model = "exponential_c"', "unknown value",
+    "unknown_key": (2, ["vehicle.stages[0].engine.isp_vaccum_s = 400.0", "unknown key",
+                        'did you mean "isp_vacuum_s"']),
+    "wrong_type_string": (1, ['vehicle.stages[0].engine.isp_vacuum_s = "400"',
+                              "should be a valid number", "vacuum specific impulse"]),
+    "float_count": (1, ["vehicle.stages[0].engine.count = 1.5", "should be a valid integer"]),
+    "bool_number": (1, ["vehicle.stages[0].reference_area_m2 = true",
+                        "should be a valid number"]),
+    "missing_required": (1, ["vehicle.stages[0].engine.mass_flow_max_kg_s:",
+                             "missing required key", "full-throttle mass flow"]),
+    "negative_dry_mass": (1, ["vehicle.stages[0].dry_mass_kg = -35000.0",
+                              "should be greater than 0"]),
+    "zero_isp": (1, ["vehicle.stages[0].engine.isp_vacuum_s = 0.0", "should be greater than 0",
+                     "specific impulse"]),
+    "zero_mass_flow": (1, ["vehicle.stages[0].engine.mass_flow_max_kg_s = 0.0",
+                           "should be greater than 0"]),
+    "negative_area": (1, ["vehicle.stages[0].engine.nozzle_exit_area_m2 = -10.0",
+                          "greater than or equal to 0"]),
+    "throttle_min_above_one": (1, ["vehicle.stages[0].engine.throttle_min = 1.5",
+                                   "less than or equal to 1"]),
+    "negative_propellant": (1, ["vehicle.stages[0].propellant_mass_kg = -5000.0",
+                                "should be greater than 0"]),
+    "propellant_outside_bounds": (1, ["vehicle.stages[0]: propellant_mass_kg (438400.0) is "
+                                      "outside its bounds [450000.0, None]"]),
+    "propellant_bound_cannot_lift_off": (1, [
+        "vehicle.stages[0].propellant_mass_max_kg: the upper bound 800000 kg",
+        "lift-off mass 835.0 t", "thrust-to-weight 0.83 < 1", "at most 658268 kg lifts off"]),
+    "target_below_80km": (1, ["target: target altitude 60000 m is below 80000 m",
+                              "drag decays any orbit"]),
+    "target_below_surface": (1, ["target: target altitude -1000 m is below 80000 m"]),
+    "target_1e12_m": (1, ["target: unreachable", "needs 11.91 km/s", "has 11.34 km/s",
+                          "lift-off thrust-to-weight 1.1", "11.71 km/s at thrust-to-weight 1"]),
+    "target_36000_km_direct": (1, ["target: unreachable", "needs 11.49 km/s",
+                                   "has 11.34 km/s"]),
+    "apogee_below_perigee": (1, ["target: apogee_altitude_m (200000.0) is below "
+                                 "perigee_altitude_m (300000.0)"]),
+    "key_not_for_kind": (1, ["target: kind = 'circular' takes altitude_m only"]),
+    "latitude_off_equator": (1, ["launch_site: the planar", "flies from the equator",
+                                 "latitude_deg and altitude_m must be 0"]),
+    "latitude_out_of_range": (1, ["launch_site.latitude_deg = 95.0",
+                                  "less than or equal to 90"]),
+    "launch_altitude_nonzero": (1, ["launch_site: the planar", "must be 0"]),
+    "empty_phase_plan": (1, ["plan.phases = []", "at least 1 item"]),
+    "unknown_phase": (1, ['plan.phases[3].kind = "gravity_trun"', 'did you mean "gravity_turn"']),
+    "unknown_end_event": (1, ['plan.phases[3].end = "altitud"', 'did you mean "altitude"']),
+    "pad_without_liftoff": (1, ["plan.phases[0]: a start at rest on the pad needs the vertical "
+                                "lift-off first"]),
+    "gravity_turn_above_target": (1, ["plan.phases[3].end_altitude_m: 250000 m is above the "
+                                      "target orbit's apogee altitude 200000 m"]),
+    "delta_v_too_small": (1, ["target: unreachable", "needs 8.76 km/s", "has 5.54 km/s"]),
+    "missing_drag_table": (1, ['environment.aerodynamics.drag_table = '
+                               '"tables/no_such_table.csv"', "not found"]),
+    "nonmonotone_drag_table": (1, ['environment.aerodynamics.drag_table = '
+                                   '"tables/nonmonotone_mach.csv"', "nonmonotone_mach.csv, line 6",
+                                   "strictly increasing"]),
+    "negative_sea_level_thrust": (1, ["vehicle.stages[0]: lift-off thrust -300 kN does not "
+                                      "exceed the weight 4639 kN"]),
+    "thrust_to_weight_below_one": (1, ["vehicle.stages[0]: lift-off thrust 6793 kN does not "
+                                       "exceed the weight 8182 kN", "thrust-to-weight 0.83"]),
+    "unknown_atmosphere": (1, ['environment.atmosphere.model = "exponential_c"',
                                'did you mean "exponential_b"']),
     "unknown_transcription": (1, ['solver.transcription = "gauss_lobatto"',
                                   'did you mean "gauss-lobatto"']),
     "unknown_optimizer": (1, ['solver.optimizer = "snopt"',
-                              "choices: ipopt, pyoptsparse-ipopt, slsqp"]),
-    "gauss_lobatto_even_order": (1, ["solver.order = 4", "odd order"]),
-    "shooting_free_pitch": (1, ['solver.method = "shooting"', 'method = "collocation"']),
-    "design_outside_bounds": (1, ["plan.design.liftoff_altitude_m = 350.0",
-                                  "outside its bounds [150, 300]"]),
-    "engine_and_engines": (1, ["stages[0]: give either [stages.engine] or [[stages.engines]]"]),
-    "unknown_section": (1, ["atmospere: unknown key", 'did you mean "atmosphere"']),
-    "final_mass_below_dry": (1, ["target.final_mass_kg = 30000.0", "cannot end lighter"]),
-    "syntax_error": (1, ["<file>: not valid TOML", "line 5"]),
+                              "'ipopt', 'slsqp' or 'pyoptsparse-ipopt'"]),
+    "gauss_lobatto_even_order": (1, ["solver.order: transcription = 'gauss-lobatto' needs an "
+                                     "odd order", "not 4"]),
+    "ipopt_option_rejected": (1, ["solver.ipopt: IPOPT rejects bogus_option = 3"]),
+    "shooting_free_pitch": (1, ["solver.method: 'shooting' flies one stage from the pad along "
+                                "the seed's five guidance laws", "free_control (end orbit)",
+                                "use method = 'collocation'"]),
+    "shooting_propellant_unbounded": (1, ["vehicle.stages[0].propellant_mass_max_kg: missing: "
+                                          "single shooting normalizes"]),
+    "shooting_with_collocation_keys": (1, ["solver: transcription, order, optimizer, ipopt, "
+                                           "verify do not apply to method = 'shooting'"]),
+    "design_outside_bounds": (1, ["plan.phases[0].design.liftoff_altitude_m: value 350.0 is "
+                                  "outside the bounds (upper 300.0)"]),
+    "design_outside_declared_bounds": (1, ["plan.phases[0].design.liftoff_altitude_m: starting "
+                                           "value 350 is outside its bounds [150, 300]"]),
+    "engine_and_engines": (1, ["vehicle.stages[0].engines: unknown key",
+                               'did you mean "engine"']),
+    "unknown_section": (1, ["environment.atmospere: unknown key", 'did you mean "atmosphere"']),
+    "old_layout_stages": (2, ["stages: unknown key", 'belongs in another table: '
+                              '"vehicle.stages"']),
+    "negative_payload": (1, ["vehicle.payload_mass_kg = -5000.0", "greater than or equal to 0"]),
+    "syntax_error": (1, ["syntax_error.toml: not valid TOML", "line 4"]),
 }
 
 
@@ -90,7 +128,7 @@ def test_corpus_is_complete():
     assert files == set(BAD_CASES)
     assert len(files) >= 15
     for p in BAD.glob("*.toml"):
-        assert p.read_text().startswith("# DEFECT: "), p
+        assert p.read_text(encoding="utf-8").startswith("# DEFECT: "), p
 
 
 @pytest.mark.parametrize("name", sorted(BAD_CASES))
@@ -102,18 +140,19 @@ def test_bad_config(name):
     messages = info.value.messages
     assert len(messages) == count, messages
     assert all(m.startswith(f"{path}: ") for m in messages)
+    assert not any("<file>" in m for m in messages), messages
     assert any(all(part in m for part in parts) for m in messages), messages
     assert check(path) == messages
 
 
 def test_every_defect_in_one_file_is_reported():
+    """Defects of different sections are all reported at once, each located."""
     text = (CONFIGS / "ssto_seed.toml").read_text()
     subs = [("isp_vacuum_s = 400.0 ", 'isp_vacuum_s = "400" '),
             ("count = 1\n", "count = 2.0\n"),
             ("latitude_deg = 0.0", "latitude_deg = -91.0"),
             ('model = "standard" ', 'model = "isa" '),
-            ("altitude_m = 200000.0", "altitude_m = 50000.0"),
-            ('optimizer = "ipopt"', 'optimizer = "slsqp"'),
+            ('optimizer = "ipopt"', 'optimizer = "snopt"'),
             ("drag_scale = 1.0", "drag_scal = 1.0")]
     for old, new in subs:
         assert text.count(old) == 1
@@ -121,202 +160,279 @@ def test_every_defect_in_one_file_is_reported():
     with pytest.raises(ConfigError) as info:
         loads(text, source="several.toml")
     msgs = info.value.messages
-    expected = ['stages[0].engine.isp_vacuum_s = "400": expected a number',
-                "stages[0].engine.count = 2.0: expected an integer",
-                "launch_site.latitude_deg = -91.0: must be >= -90",
-                'atmosphere.model = "isa": unknown value',
-                "target.altitude_m = 50000.0: target below 80 km",
-                ('solver.ipopt = {mu_strategy = "adaptive", constr_viol_tol = 1e-08}: IPOPT '
-                 'options given but optimizer = "slsqp"'),
-                'aerodynamics.drag_scal: unknown key; did you mean "drag_scale"?']
+    expected = ['vehicle.stages[0].engine.isp_vacuum_s = "400": Input should be a valid number',
+                "vehicle.stages[0].engine.count = 2.0: Input should be a valid integer",
+                "launch_site.latitude_deg = -91.0: Input should be greater than or equal to -90",
+                'environment.atmosphere.model = "isa": Input should be',
+                'solver.optimizer = "snopt": Input should be',
+                'vehicle.stages[0].drag_scal = 1.0: unknown key; did you mean "drag_scale"?']
     assert len(msgs) == len(expected), msgs
     for part in expected:
         assert any(m.startswith("several.toml: ") and part in m for m in msgs), (part, msgs)
-    assert str(info.value).startswith(f"several.toml: {len(expected)} errors in mission config")
+    assert str(info.value).startswith(f"several.toml: {len(expected)} errors in mission file")
+
+
+def _same(a, b) -> bool:
+    """Equal missions, name and description aside."""
+    return a.model_copy(update={"name": b.name, "description": b.description}) == b
+
+
+@pytest.mark.parametrize("path, preset", [
+    (SEED / "ssto_seed.toml", lambda: presets.seed_ssto("guidance")),
+    (SEED / "ssto_seed_free_pitch.toml", lambda: presets.seed_ssto("free_pitch")),
+    (SEED / "ssto_seed_free_pitch_throttle.toml",
+     lambda: presets.seed_ssto("free_pitch_throttle")),
+    (CONFIGS / "ssto_seed.toml", lambda: presets.seed_ssto("guidance")),
+    (ROOT / "benchmarks" / "p1.toml", presets.p1),
+    (CONFIGS / "p1.toml", presets.p1),
+], ids=["seed_b", "seed_c", "seed_d", "test_seed", "bench_p1", "test_p1"])
+def test_files_are_the_presets(path, preset):
+    """The seed's plan variants and P1 written out are the presets of launchtraj.mission."""
+    assert _same(load(path).mission, preset())
+    assert check(path) == []
 
 
 def test_seed_ssto_config():
-    """Seed tables 3-5: vehicle, 200 km circular target, guidance plan with the table 5 guess."""
-    c = load(CONFIGS / "ssto_seed.toml")
-    assert c.mission.name == "ssto_seed"
-    assert c.planet == EARTH
-    (stage,) = c.stages
-    assert (stage.dry_mass_kg, stage.reference_area_m2) == (35.0e3, 37.5)
-    assert (stage.propellant_mass_kg, stage.propellant_mass_free) == (472.6e3, True)
-    assert (stage.propellant_mass_min_kg, stage.propellant_mass_max_kg) == (370.0e3, 800.0e3)
-    (engine,) = stage.engines
-    assert (engine.isp_vacuum_s, engine.mass_flow_max_kg_s, engine.nozzle_exit_area_m2,
-            engine.count) == (400.0, 1990.0, 10.0, 1)
-    assert stage.isp_vacuum_s == pytest.approx(400.0, rel=1e-15)
-    assert stage.thrust_vacuum_n == pytest.approx(9.80665 * 400.0 * 1990.0, rel=1e-15)
-    assert c.liftoff_mass_kg == 507.6e3  # seed table 6
-    assert c.payload.mass_kg == 0.0
-    assert c.aerodynamics.drag == "table"
-    assert c.aerodynamics.drag_table_path == DEFAULT_DRAG_TABLE_PATH
-    assert c.aerodynamics.drag_table.mach[[0, -1]].tolist() == [0.0, 5.0]
-    assert (c.atmosphere.model, c.atmosphere.gamma) == ("standard", 1.405)
-    assert c.initial_state.kind == "pad"
-    assert (c.target.kind, c.target.altitude_m, c.target.eccentricity) == ("circular", 200.0e3,
-                                                                            0.0)
-    assert c.target.semi_major_axis_m == 6578.135e3
-    assert c.target.final_mass_kg == 35.0e3
-    assert c.plan.kind == "guidance" and c.plan.vertical_liftoff
-    assert c.plan.phases == ("liftoff", "pitch_over", "decay", "gravity_turn",
-                             "bilinear_tangent")
-    assert c.plan.gravity_turn_end_altitude_m == 50.0e3
-    table5 = {"liftoff_altitude_m": (222.45, 150, 300), "delta_theta_lpo_deg": (1.47, 0.1, 8),
-              "pitch_over_duration_s": (20.32, 1, 40), "decay_duration_s": (18.4, 1, 25),
-              "xi": (-0.01, -1, 1), "delta_theta_btl_deg": (-1.66, -60, 60),
-              "pitch_final_deg": (-33.56, -50, 60)}
-    assert {k: (d.value, d.lower, d.upper) for k, d in c.plan.design.items()} == table5
-    assert not any(d.fixed for d in c.plan.design.values())
-    s = c.solver
-    assert (s.method, s.transcription, s.grid, s.order, s.optimizer, s.max_iter, s.tol,
-            s.simulate) == ("collocation", "radau", "default", 3, "ipopt", 500, 1e-6, True)
-    assert dict(s.ipopt_options) == {"mu_strategy": "adaptive", "constr_viol_tol": 1e-8}
-    assert c.output.directory == (CONFIGS / "results" / "ssto_seed").resolve()
-    assert c.warnings == ()
-    assert check(CONFIGS / "ssto_seed.toml") == []
+    """Seed tables 3-4 and 7: vehicle, 200 km circular target, the five laws."""
+    mf = load(CONFIGS / "ssto_seed.toml")
+    m = mf.mission
+    assert m.planet == EARTH
+    (stage,) = m.vehicle.stages
+    assert (stage.name, stage.dry_mass_kg, stage.reference_area_m2) == ("ssto", 35.0e3, 37.5)
+    assert (stage.propellant_mass_kg, stage.propellant_mass_free) == (438.4e3, True)
+    assert (stage.propellant_mass_min_kg, stage.propellant_mass_max_kg) == (None, None)
+    e = stage.engine
+    assert (e.isp_vacuum_s, e.mass_flow_max_kg_s, e.nozzle_exit_area_m2, e.count,
+            e.throttle_min) == (400.0, 1990.0, 10.0, 1, 1.0)
+    assert e.thrust_vacuum_n == pytest.approx(G0 * 400.0 * 1990.0, rel=1e-15)
+    assert m.vehicle.gross_mass_kg == 473.4e3  # seed table 7
+    assert m.vehicle.payload_mass_kg == 0.0 and m.vehicle.fairing is None
+    aero = m.environment.aerodynamics
+    assert (aero.drag, aero.drag_table) == ("table", None)  # the shipped table
+    assert DEFAULT_DRAG_TABLE_PATH.is_file()
+    assert m.environment.atmosphere.model == "standard"
+    assert m.initial_state.kind == "pad"
+    assert (m.target.kind, m.target.altitude_m) == ("circular", 200.0e3)
+    assert m.plan.names == ("liftoff", "pitch_over", "decay", "gravity_turn",
+                            "bilinear_tangent")
+    assert m.plan.phase("gravity_turn").end_altitude_m == 50.0e3
+    assert all(p.design == {} for p in m.plan.phases)  # the declaration's values and bounds
+    s = mf.solver
+    assert (s.method, s.transcription, s.order, s.optimizer, s.max_iter, s.tol, s.verify) == (
+        "collocation", "radau", 3, "ipopt", 500, 1e-6, True)
+    assert s.ipopt == {"mu_strategy": "adaptive", "constr_viol_tol": 1e-8}
+    assert s.driver_options() == {"max_iter": 500, "tol": 1e-6, "ipopt_options": s.ipopt}
+    assert (mf.output.directory, mf.output.plots, mf.output.record) == (
+        "results/ssto_seed", True, False)
+    assert warnings(m) == []
+
+
+def test_shooting_example_is_seed_table_5():
+    """Variant (a): the table 5 guess and bounds reach shooting.optimize (the propellant's
+    bounds excepted, which the file explains), the table 3 target at 2 km / 1 m/s / 0.1 deg."""
+    from launchtraj.shooting import DESIGN_BOUNDS, SEED_TABLE5_GUESS, FinalConditions
+    from launchtraj.shooting.solve import setup
+
+    mf = load(SEED / "ssto_seed_shooting.toml")
+    assert mf.solver.method == "shooting" and mf.solver.max_iter == 3000
+    kw = setup(mf.mission, mf.solver).kwargs
+    assert kw["initial"] == SEED_TABLE5_GUESS
+    assert (kw["bounds"][:7] == DESIGN_BOUNDS[:7]).all()
+    assert tuple(kw["bounds"][7]) == (220.0e3, 650.0e3)
+    assert kw["bounds"][7, 1] - kw["bounds"][7, 0] == DESIGN_BOUNDS[7, 1] - DESIGN_BOUNDS[7, 0]
+    expected = FinalConditions.circular_orbit(200.0e3, tol_speed=1.0,
+                                              tol_flight_path_angle=math.radians(0.1))
+    assert kw["target"] == expected
+    assert kw["vehicle"].dry_mass == 35.0e3
+    assert kw["propagate_options"]["gravity_turn_altitude"] == 50.0e3
 
 
 def test_p1_config():
-    """BENCHMARKS.md P1: exponential b with pressure, Cd 0.5, start at 10 m/s and 89.9 deg."""
-    c = load(CONFIGS / "p1.toml")
-    assert (c.planet.mu, c.planet.radius, c.planet.rotation_rate, c.planet.j2) == (
-        3.986004e14, 6378.135e3, 7.2921159e-5, 0.0)
-    (stage,) = c.stages
-    assert stage.dry_mass_kg == 35.0e3
-    assert stage.propellant_mass_kg is None and stage.propellant_mass_free
-    assert c.liftoff_mass_kg is None  # free initial mass
-    assert (stage.engines[0].isp_vacuum_s, stage.mass_flow_max_kg_s,
-            stage.nozzle_exit_area_m2, stage.throttle_min) == (400.0, 1990.0, 10.0, 1.0)
-    assert (c.aerodynamics.drag, c.aerodynamics.drag_coefficient) == ("constant", 0.5)
-    assert c.aerodynamics.drag_table is None
-    a = c.atmosphere
-    assert (a.model, a.density_ref_kg_m3, a.scale_height_m, a.pressure_ref_pa) == (
-        "exponential_b", 1.225, 8400.0, 101325.0)
-    i = c.initial_state
+    """benchmarks/README.md P1: exponential b, Cd 0.5, start at 10 m/s and 89.9 deg."""
+    m = load(CONFIGS / "p1.toml").mission
+    pl = m.planet
+    assert (pl.mu, pl.radius, pl.rotation_rate, pl.j2) == (3.986004e14, 6378.135e3,
+                                                           7.2921159e-5, 0.0)
+    (stage,) = m.vehicle.stages
+    assert (stage.dry_mass_kg, stage.propellant_mass_kg, stage.propellant_mass_free) == (
+        35.0e3, 435.0e3, True)
+    env = m.environment
+    assert (env.aerodynamics.drag, env.aerodynamics.drag_coefficient) == ("constant", 0.5)
+    assert env.atmosphere.model == "exponential_b"
+    i = m.initial_state
     assert (i.kind, i.altitude_m, i.speed_m_s, i.flight_path_angle_deg) == (
         "in_flight", 0.0, 10.0, 89.9)
-    assert (c.target.altitude_m, c.target.final_mass_kg) == (200.0e3, 35.0e3)
-    p = c.plan
-    assert (p.kind, p.vertical_liftoff, p.phases) == ("free_pitch", False, ("ascent",))
-    assert (p.pitch_min_deg, p.pitch_max_deg) == (-90.0, 90.0)
-    assert p.gravity_turn_end_altitude_m == 50.0e3  # read by every plan (initial guess)
-    assert (c.solver.grid, dict(c.solver.segments)) == ("explicit", {"ascent": 20})
-    assert ideal_delta_v(c) is None  # no bound on the free propellant of an in-flight start
-    assert c.warnings == ()
+    (phase,) = m.plan.phases
+    assert (phase.kind, phase.end, phase.segments, phase.cluster) == ("free_control", "orbit",
+                                                                      16, 1.0)
+    assert flyable_delta_v(m) == math.inf  # in flight, no bound on the free load
+    assert warnings(m) == []
 
 
-def test_delta_v_figures():
-    """Rocket equation and vis-viva against hand-evaluated numbers of the seed vehicle."""
-    c = load(CONFIGS / "ssto_seed.toml")
-    need = required_delta_v(c)
-    assert need["insertion"] == pytest.approx(math.sqrt(3.986004e14 / 6578135.0), rel=1e-14)
-    assert need["insertion"] == pytest.approx(7784.26, abs=0.01)
-    assert need["rotation"] == pytest.approx(7.2921151467e-5 * 6378135.0, rel=1e-14)
-    assert need["total"] == pytest.approx(7784.26 + 1200.0 - 465.10, abs=0.02)
-    dv, how = ideal_delta_v(c)  # the 800 t upper bound of table 5
-    assert dv == pytest.approx(9.80665 * 400.0 * math.log(835.0 / 35.0), rel=1e-14)
-    assert "most propellant" in how
-    # Without an upper bound, the pad start caps the lift-off mass at thrust = weight:
-    # T_sl = 9.80665 * 400 * 1990 - 10 * 101325 = 6 792 843.4 N; m0 = T_sl / (GM / R^2).
-    text = (CONFIGS / "ssto_seed.toml").read_text().replace(
-        "propellant_mass_max_kg = 800000.0\n", "")
-    c2 = loads(text)
-    m0 = 6792843.4 / (3.986004e14 / 6378135.0**2)
-    dv2, how2 = ideal_delta_v(c2)
-    assert dv2 == pytest.approx(G0 * 400.0 * math.log(m0 / 35.0e3), rel=1e-9)
-    assert f"{m0:.6g} kg" in how2
+def test_flyable_delta_v_and_the_liftoff_bound_against_hand_computations():
+    """The largest flyable free load lifts off at thrust-to-weight 1.1; an upper bound that
+    cannot lift off is an error at the bound's key."""
+    m = presets.seed_ssto()
+    g = MU / RE**2
+    most = T_SL / (FLYABLE_LIFTOFF_THRUST_TO_WEIGHT * g)  # lift-off mass
+    assert flyable_delta_v(m) == pytest.approx(G0 * 400.0 * math.log(most / 35.0e3), rel=1e-12)
+    # an upper bound below that load is the bound
+    m = presets.seed_ssto(vehicle={"stages": [dict(presets.SEED_STAGE,
+                                                   propellant_mass_max_kg=500.0e3)]})
+    assert flyable_delta_v(m) == pytest.approx(G0 * 400.0 * math.log(535.0 / 35.0), rel=1e-12)
+    with pytest.raises(ValidationError, match=re.escape(
+            "vehicle.stages.0.propellant_mass_max_kg: the upper bound 700000 kg")) as info:
+        presets.seed_ssto(vehicle={"stages": [dict(presets.SEED_STAGE,
+                                                   propellant_mass_max_kg=700.0e3)]})
+    assert f"thrust-to-weight {T_SL / (735.0e3 * g):.2f} < 1" in str(info.value)
+    assert f"at most {T_SL / g - 35.0e3:.0f} kg lifts off" in str(info.value)
 
 
-def _minimal(**sections):
-    data = {"mission": {"name": "m"},
-            "stages": [{"dry_mass_kg": 35.0e3, "reference_area_m2": 37.5,
-                        "engine": {"isp_vacuum_s": 400.0, "mass_flow_max_kg_s": 1990.0,
-                                   "nozzle_exit_area_m2": 10.0}}],
-            "target": {"kind": "circular", "altitude_m": 200.0e3},
-            "plan": {"kind": "guidance"}}
-    data.update(sections)
-    return data
+def _minimal(extra: str = "") -> str:
+    return ('[[vehicle.stages]]\nname = "s"\ndry_mass_kg = 35000.0\npropellant_mass_kg = '
+            '438400.0\npropellant_mass_free = true\nreference_area_m2 = 37.5\n'
+            'engine = { isp_vacuum_s = 400.0, mass_flow_max_kg_s = 1990.0, '
+            'nozzle_exit_area_m2 = 10.0 }\n[target]\naltitude_m = 200000.0\n'
+            '[[plan.phases]]\nname = "l"\nkind = "vertical_liftoff"\nstage = "s"\nend = "law"\n'
+            '[[plan.phases]]\nname = "a"\nkind = "free_control"\nstage = "s"\nend = "orbit"\n'
+            + extra)
 
 
-def test_defaults_of_a_minimal_config():
-    c = from_dict(_minimal(), base_dir=CONFIGS)
-    assert c.planet is EARTH
-    assert (c.launch_site.latitude_deg, c.launch_site.altitude_m) == (0.0, 0.0)
-    assert c.initial_state.kind == "pad" and c.initial_state.speed_m_s == 0.0
-    assert (c.stages[0].name, c.stages[0].engines[0].count,
-            c.stages[0].engines[0].throttle_min) == ("stage1", 1, 0.1)
-    assert c.aerodynamics.drag_table_path == DEFAULT_DRAG_TABLE_PATH
-    assert c.atmosphere.model == "standard"
-    assert {k: d.value for k, d in c.plan.design.items()} == {
-        k: v[1] for k, v in DESIGN_PARAMETERS.items()}
-    assert (c.solver.method, c.solver.optimizer, c.solver.max_iter) == ("collocation", "ipopt",
-                                                                        500)
-    assert c.output.directory == CONFIGS / "results"
-    with pytest.raises(dataclasses.FrozenInstanceError):
-        c.stages[0].dry_mass_kg = 1.0
+def test_defaults_of_a_minimal_file(tmp_path):
+    mf = loads(_minimal(), source="minimal.toml", base_dir=tmp_path)
+    m = mf.mission
+    assert m.planet == EARTH and m.environment.gravity == "point_mass"
+    assert (m.launch_site.latitude_deg, m.launch_site.altitude_m) == (0.0, 0.0)
+    assert m.initial_state.kind == "pad" and m.objective == "min_propellant"
+    assert m.environment.aerodynamics.drag_table is None
+    assert m.environment.atmosphere.model == "standard"
+    assert m.vehicle.stages[0].engine.count == 1
+    assert m.vehicle.stages[0].engine.throttle_min == 1.0
+    assert mf.solver == SolverSettings()
+    assert (mf.solver.method, mf.solver.optimizer, mf.solver.max_iter) == (
+        "collocation", "ipopt", 500)
+    assert (mf.output.directory, mf.output.plots, mf.output.record) == ("out", True, True)
+    assert mf.path == "minimal.toml"
+    with pytest.raises(ValidationError):
+        m.vehicle.stages[0].dry_mass_kg = 1.0  # frozen
 
 
-def test_targets_normalised_to_perigee_apogee():
-    r = EARTH.radius
-    c = from_dict(_minimal(target={"kind": "perigee_apogee", "perigee_altitude_m": 200.0e3,
-                                   "apogee_altitude_m": 1000.0e3, "inclination_deg": 5.0}))
-    t = c.target
-    assert t.semi_major_axis_m == pytest.approx(r + 600.0e3, rel=1e-15)
-    assert t.eccentricity == pytest.approx(400.0e3 / (r + 600.0e3), rel=1e-14)
-    vp = math.sqrt(EARTH.mu * (2.0 / (r + 200.0e3) - 1.0 / (r + 600.0e3)))
-    assert required_delta_v(c)["insertion"] == pytest.approx(vp, rel=1e-14)
-    assert [w.key for w in c.warnings] == ["launch_site.latitude_deg"]  # 2D solver: equatorial
-    c = from_dict(_minimal(target={"kind": "elements", "semi_major_axis_m": r + 600.0e3,
-                                   "eccentricity": 0.05, "inclination_deg": 0.0,
-                                   "raan_deg": 10.0}))
-    assert c.target.perigee_altitude_m == pytest.approx((r + 600.0e3) * 0.95 - r, rel=1e-12)
-    assert (c.target.raan_deg, c.target.argument_of_perigee_deg) == (10.0, None)
-    with pytest.raises(ConfigError, match=re.escape("perigee altitude a (1 - e) - R")):
-        from_dict(_minimal(target={"kind": "elements", "semi_major_axis_m": r + 100.0e3,
-                                   "eccentricity": 0.02, "inclination_deg": 0.0}))
-
-
-def test_several_engine_types_aggregate():
-    """Total flow, thrust and exit area add; the stage Isp is the flow-weighted mean."""
-    stage = {"dry_mass_kg": 35.0e3, "reference_area_m2": 37.5,
-             "engines": [{"isp_vacuum_s": 400.0, "mass_flow_max_kg_s": 500.0,
-                          "nozzle_exit_area_m2": 2.0, "count": 3},
-                         {"isp_vacuum_s": 300.0, "mass_flow_max_kg_s": 500.0,
-                          "nozzle_exit_area_m2": 1.0, "count": 1, "throttle_min": 0.4}]}
-    c = from_dict(_minimal(stages=[stage]))
-    s = c.stages[0]
-    assert (s.mass_flow_max_kg_s, s.nozzle_exit_area_m2, s.engine_count) == (2000.0, 7.0, 4)
-    assert s.isp_vacuum_s == pytest.approx(375.0, rel=1e-14)
-    assert s.thrust_n(101325.0) == pytest.approx(G0 * 375.0 * 2000.0 - 7.0 * 101325.0)
-    assert s.throttle_min == 0.4
-
-
-def test_relative_drag_table_and_lift_table(tmp_path):
+def test_relative_drag_table(tmp_path):
     (tmp_path / "cd.csv").write_text("# test\nmach,cd\n0,0.3\n1,0.6\n3,0.4\n")
-    rows = ["mach,alpha_deg,cd,cl"] + [f"{m},{a},{0.3 + 0.01 * a * a},{0.05 * a}"
-                                       for m in (0, 1, 2, 3, 4) for a in (-4, -2, 0, 2, 4)]
-    (tmp_path / "aero2d.csv").write_text("\n".join(rows) + "\n")
     path = tmp_path / "m.toml"
-    path.write_text('[mission]\nname = "t"\n[aerodynamics]\ndrag_table = "cd.csv"\n'
-                    'lift_table = "aero2d.csv"\n'
-                    "[[stages]]\ndry_mass_kg = 35000.0\nreference_area_m2 = 37.5\n"
-                    "[stages.engine]\nisp_vacuum_s = 400.0\nmass_flow_max_kg_s = 1990.0\n"
-                    'nozzle_exit_area_m2 = 10.0\n[target]\nkind = "circular"\n'
-                    'altitude_m = 200e3\n[plan]\nkind = "free_pitch_throttle"\n')
-    c = load(path)
-    assert c.aerodynamics.drag_table_path == tmp_path / "cd.csv"
-    assert c.aerodynamics.drag_table.drag_coefficient.tolist() == [0.3, 0.6, 0.4]
-    assert c.aerodynamics.lift_table.lift_coefficient.shape == (5, 5)
-    assert c.plan.phases == ("liftoff", "ascent")
+    path.write_text(_minimal('[environment.aerodynamics]\ndrag_table = "cd.csv"\n'))
+    table = load(path).mission.environment.aerodynamics.drag_table
+    assert Path(table) == tmp_path / "cd.csv"
+    from launchtraj.physics.aero_tables import load_drag_table
+
+    assert load_drag_table(table).drag_coefficient.tolist() == [0.3, 0.6, 0.4]
 
 
-def test_docs_list_every_key():
-    """docs/config.md documents every key of every section."""
-    text = DOCS.read_text()
-    for section, keys in SECTION_KEYS.items():
-        for key in keys:
-            spelled = (f"`[{key}]`", f"`[[{key}]]`") if section == "" else (f"`{key}`",)
-            assert any(s in text for s in spelled), (section, key)
+def test_file_level_problems_are_located_without_a_placeholder(tmp_path):
+    """Not readable, not UTF-8, not TOML: the file named, the reason, never ``<file>``."""
+    latin1 = tmp_path / "latin1.toml"
+    latin1.write_bytes("# Température\n".encode("latin-1") + _minimal().encode())
+    missing = tmp_path / "missing.toml"
+    broken = tmp_path / "broken.toml"
+    broken.write_text(_minimal() + "[solver\n")
+    for path, reason in ((latin1, "not UTF-8 text (byte 6: b'\\xe9'); save the file as UTF-8"),
+                         (missing, "cannot read: No such file or directory"),
+                         (broken, "not valid TOML")):
+        (msg,) = check(path)
+        assert msg.startswith(f"{path}: {reason}"), msg
+        assert "<file>" not in msg
+    (msg,) = check(broken)
+    assert re.search(r"line 2\d", msg), msg
+
+
+def test_key_in_the_wrong_table_is_pointed_to():
+    msgs = check_text(_minimal("[environment.aerodynamics]\ndrag_scale = 1.0\n"))
+    assert msgs == ['t.toml: environment.aerodynamics.drag_scale = 1.0: unknown key; it belongs '
+                    'in another table: "vehicle.stages[].drag_scale"']
+
+
+def check_text(text: str) -> list[str]:
+    try:
+        loads(text, source="t.toml")
+    except ConfigError as exc:
+        return exc.messages
+    return []
+
+
+@pytest.mark.parametrize("options, expected", [
+    ("bogus_option = 3", "solver.ipopt: IPOPT rejects bogus_option = 3"),
+    ('tol_kind = "x"\nmu_init = "large"', "mu_init = 'large'"),
+    ("max_iter = 10", "solver.ipopt: give max_iter as solver.max_iter"),
+    ("flag = true", "solver.ipopt: IPOPT options are strings or numbers: ['flag']"),
+])
+def test_ipopt_options_are_checked_on_load(options, expected):
+    (msg,) = check_text(_minimal(f"[solver.ipopt]\n{options}\n"))
+    assert expected in msg
+
+
+def test_ipopt_options_need_an_ipopt_optimizer():
+    (msg,) = check_text(_minimal('[solver]\noptimizer = "slsqp"\n[solver.ipopt]\n'
+                                 "acceptable_tol = 1e-4\n"))
+    assert "solver.ipopt: IPOPT options given but optimizer = 'slsqp'" in msg
+
+
+def test_driver_options_per_optimizer():
+    assert SolverSettings(max_iter=7, tol=1e-5).driver_options() == {"max_iter": 7, "tol": 1e-5}
+    assert SolverSettings(optimizer="slsqp", max_iter=7, tol=1e-5).driver_options() == {
+        "maxiter": 7, "tol": 1e-5}
+    assert SolverSettings(ipopt={"acceptable_tol": 1e-4}).driver_options()["ipopt_options"] == {
+        "acceptable_tol": 1e-4}
+
+
+def test_pyoptsparse_optimizer_is_checked_on_load():
+    pytest.importorskip("scipy")
+    try:
+        import pyoptsparse  # noqa: F401
+        pytest.skip("pyOptSparse is installed")
+    except ImportError:
+        pass
+    (msg,) = check_text(_minimal('[solver]\noptimizer = "pyoptsparse-ipopt"\n'))
+    assert "solver.optimizer: 'pyoptsparse-ipopt' but pyOptSparse is not installed" in msg
+
+
+def test_shooting_rejects_what_it_cannot_fly():
+    """Single shooting: one stage, the seed's five laws from the pad, a bounded free load."""
+    base = (SEED / "ssto_seed_shooting.toml").read_text()
+    assert check_text(base) == []
+    fixed = base.replace("design.decay_duration_s = { value = 18.4, lower = 1.0, upper = 25.0 }",
+                         "design.decay_duration_s = { value = 18.4, fixed = true }")
+    assert check_text(fixed) == ["t.toml: plan.phases[2].design.decay_duration_s.fixed: single "
+                                 "shooting optimizes every parameter of seed eq 6.32 (COBYLA "
+                                 "over the normalized vector): remove fixed"]
+    payload = base.replace('objective = "min_propellant"', 'objective = "max_payload"')
+    assert any("objective: single shooting minimizes the propellant load" in m
+               for m in check_text(payload))
+    limited = base + "\n[path_constraints]\nmax_dynamic_pressure_pa = 40000.0\n"
+    assert any("path_constraints.max_dynamic_pressure_pa: single shooting holds the final "
+               "conditions only" in m for m in check_text(limited))
+
+
+def test_check_is_the_list_of_errors(tmp_path):
+    assert check(SEED / "ssto_seed.toml") == []
+    assert check(BAD / "zero_isp.toml") == [
+        f"{BAD / 'zero_isp.toml'}: vehicle.stages[0].engine.isp_vacuum_s = 0.0: Input should be "
+        "greater than 0 (vacuum specific impulse)"]
+
+
+def test_warning_when_the_guess_propagation_fails():
+    """Legal but likely to fail: 100 t of propellant burn out before the gravity turn's 50 km;
+    the warning names the failure and what a user can change."""
+    stage = dict(presets.SEED_STAGE, propellant_mass_kg=100.0e3)
+    (w,) = warnings(presets.seed_ssto(vehicle={"stages": [stage]}))
+    assert "the automatic initial guess" in w
+    assert "phase 'gravity_turn': end event 'altitude' not reached" in w
+    for advice in ("coast phase", "free throttle", "design parameters' starting values and "
+                   "bounds"):
+        assert advice in w
+    assert warnings(presets.seed_ssto()) == []
+
+
+def test_mission_file_model_is_the_loaders():
+    """MissionFile validates the same data as the loader (solver and output defaults)."""
+    mf = MissionFile(mission=presets.seed_ssto())
+    assert mf.solver.method == "collocation" and mf.output.directory == "out"

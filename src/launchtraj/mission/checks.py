@@ -1,17 +1,29 @@
 """Checks of a mission's sections against each other (run by ``Mission``'s validator).
 
 Each raises ``ValueError`` with the location in the message (pydantic reports it as an error of
-the mission, with that text); ``warnings(mission)`` lists what is legal but likely to fail.
+the mission, with that text; a mission file's loader moves the leading key path into the
+location); ``warnings(mission)`` lists what is legal but likely to fail.
 """
 
 from __future__ import annotations
 
+import math
+
 from launchtraj.constants import SEA_LEVEL_PRESSURE
+from launchtraj.mission.design import DESIGN_PARAMETERS, LAW_PARAMETERS, resolved
 
 DELTA_V_LOSS_ALLOWANCE_M_S = 1200.0
 """Gravity + drag + steering losses added to the ideal insertion delta-v in the reachability
 check [m/s]. Real ascents lose 1.2-2 km/s (the seed SSTO about 1.9 km/s); the low end is used
 so the check rejects only missions no plan can fly, never a marginal but feasible one."""
+
+FLYABLE_LIFTOFF_THRUST_TO_WEIGHT = 1.1
+"""Lowest lift-off thrust-to-weight ratio to which the reachability check lets a free
+first-stage load grow (its largest flyable load). At 1 the vehicle only hovers on the pad;
+launchers lift off at about 1.15 to 1.5 (the seed SSTO at 1.46 with its table 7 load). Counting
+the delta-v of a load that lifts off below 1.1 as reachable would pass missions no plan flies
+(the seed SSTO directly into a 36 000 km circular orbit: 11.71 km/s at thrust-to-weight 1,
+11.34 km/s at 1.1, 11.49 km/s needed)."""
 
 
 def plan_against_vehicle(m) -> None:
@@ -78,6 +90,20 @@ def start_and_site(m) -> None:
             raise ValueError(f"vehicle.stages.0: lift-off thrust {thrust / 1e3:.0f} kN does not "
                              f"exceed the weight {weight / 1e3:.0f} kN at the starting masses "
                              f"(thrust-to-weight {thrust / weight:.2f})")
+        g = m.planet.surface_gravity
+        for k, s in enumerate(m.vehicle.stages):
+            hi = s.propellant_mass_max_kg
+            if not s.propellant_mass_free or hi is None:
+                continue
+            heaviest = m.vehicle.gross_mass_kg - s.propellant_mass_kg + hi
+            if thrust < heaviest * g:
+                most = thrust / g - (m.vehicle.gross_mass_kg - s.propellant_mass_kg)
+                raise ValueError(
+                    f"vehicle.stages.{k}.propellant_mass_max_kg: the upper bound {hi:.0f} kg "
+                    f"makes the lift-off mass {heaviest / 1e3:.1f} t, whose weight "
+                    f"{heaviest * g / 1e3:.0f} kN exceeds the lift-off thrust "
+                    f"{thrust / 1e3:.0f} kN (thrust-to-weight {thrust / (heaviest * g):.2f} < "
+                    f"1): the vehicle cannot lift off there; at most {most:.0f} kg lifts off")
 
 
 def objective_has_freedom(m) -> None:
@@ -89,14 +115,101 @@ def objective_has_freedom(m) -> None:
                          "propellant_mass_free = true")
 
 
+def design_values(m) -> None:
+    """Every guidance design parameter's starting value lies within its bounds: the phase's
+    ``design`` table over the declaration (``mission.design``), as the builder will resolve
+    it (a value given without bounds, or bounds without a value, can leave it outside)."""
+    for where, phases in _chains(m):
+        for i, p in enumerate(phases):
+            for key in LAW_PARAMETERS[p.kind]:
+                given = p.design.get(key)
+                try:
+                    resolved(key, given)
+                except ValueError:
+                    d = DESIGN_PARAMETERS[key]
+                    value = d.default if given is None or given.value is None else given.value
+                    lo = d.lower if given is None or given.lower is None else given.lower
+                    hi = d.upper if given is None or given.upper is None else given.upper
+                    raise ValueError(
+                        f"{where}.{i}.design.{key}: starting value {value:g} is outside its "
+                        f"bounds [{lo:g}, {hi:g}] (unset values and bounds are the "
+                        "declaration's, docs/config.md)") from None
+
+
+def _chains(m):
+    yield "plan.phases", m.plan.phases
+    for b in m.plan.branches:
+        yield f"plan.branches.{m.plan.branches.index(b)}.phases", b.phases
+
+
+def flyable_delta_v(m) -> float:
+    """The largest ideal delta-v [m/s] the vehicle can fly with: ``Mission.ideal_delta_v`` with
+    a free first-stage load on the pad held to a lift-off thrust-to-weight of at least
+    ``FLYABLE_LIFTOFF_THRUST_TO_WEIGHT`` (the weight equal to the thrust only hovers)."""
+    v = m.vehicle
+    first = v.stages[0]
+    if m.in_flight or not first.propellant_mass_free:
+        return m.ideal_delta_v()
+    above = v.payload_mass_kg + (v.fairing.mass_kg if v.fairing else 0.0)
+    for s in v.stages[1:]:
+        load = s.propellant_mass_kg
+        if s.propellant_mass_free:
+            load = s.propellant_bounds[1]
+            if load is None:
+                return math.inf
+        above += s.dry_mass_kg + load
+    thrust = first.engine.thrust_n(SEA_LEVEL_PRESSURE)
+    most = thrust / (FLYABLE_LIFTOFF_THRUST_TO_WEIGHT * m.planet.surface_gravity) - above - \
+        first.dry_mass_kg
+    hi = first.propellant_mass_max_kg
+    bound = max(most, 0.0) if hi is None else max(min(hi, most), 0.0)
+    stages = [first.model_copy(update={"propellant_mass_max_kg": bound}), *v.stages[1:]]
+    return m.model_copy(update={"vehicle": v.model_copy(update={"stages": stages})}
+                        ).ideal_delta_v()
+
+
 def reachable(m) -> None:
-    """The vehicle's largest ideal delta-v covers the target's (energy included) plus the
-    lowest plausible losses."""
+    """The vehicle's largest flyable ideal delta-v (``flyable_delta_v``) covers the target's
+    (energy included) plus the lowest plausible losses; and no ascent phase is to end at an
+    altitude above the target orbit's apogee (the last phase ends on that orbit)."""
+    top = m.target.apogee_altitude
+    for i, p in enumerate(m.plan.phases):
+        if p.end == "altitude" and p.end_altitude_m > top:
+            raise ValueError(f"plan.phases.{i}.end_altitude_m: {p.end_altitude_m:g} m is above "
+                             f"the target orbit's apogee altitude {top:g} m, and the ascent "
+                             "ends on that orbit: the phase must end below it")
     need = m.required_delta_v() + DELTA_V_LOSS_ALLOWANCE_M_S
-    have = m.ideal_delta_v()
+    have = flyable_delta_v(m)
     if have < need:
+        hover = m.ideal_delta_v()
+        more = "" if hover == have else (
+            f" (lift-off thrust-to-weight {FLYABLE_LIFTOFF_THRUST_TO_WEIGHT:g}; "
+            f"{hover / 1e3:.2f} km/s at thrust-to-weight 1, where it only hovers)")
         raise ValueError(
             f"target: unreachable: it needs {need / 1e3:.2f} km/s of ideal delta-v (insertion "
             f"{m.required_delta_v() / 1e3:.2f} km/s with the climb to the orbit, plus "
             f"{DELTA_V_LOSS_ALLOWANCE_M_S / 1e3:.1f} km/s of losses) and the vehicle has "
-            f"{have / 1e3:.2f} km/s at its largest propellant loads")
+            f"{have / 1e3:.2f} km/s at its largest flyable propellant loads{more}")
+
+
+def warnings(m) -> list[str]:
+    """What is legal but likely to fail, one message each (``launchtraj check`` prints them).
+
+    The automatic initial guess propagates the plan at its starting values
+    (``launchtraj.shooting.flight.guess_flight``); when that flight fails (ground impact, an end
+    event never reached) the plan may not be flyable as given.
+    """
+    from launchtraj.shooting.flight import guess_flight
+
+    out = []
+    flight = guess_flight(m)
+    if flight.failure:
+        out.append(
+            f"the automatic initial guess (the plan propagated at its starting values) fails: "
+            f"{flight.failure}; the plan may not be flyable as given: the optimizer starts from "
+            "a broken flight and may not converge. What can change: a coast phase (kind = "
+            "'coast', e.g. to the apoapsis) before an insertion burn, a free throttle "
+            "(kind = 'free_control', throttle = 'free', engine throttle_min < 1), the design "
+            "parameters' starting values and bounds (plan.phases[].design), or the propellant "
+            "loads")
+    return out

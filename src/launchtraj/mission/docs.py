@@ -33,7 +33,8 @@ def _args(tp):
     """``tp`` without ``None`` (an optional value) and whether it was optional."""
     if typing.get_origin(tp) in (typing.Union, types.UnionType):
         args = [a for a in typing.get_args(tp) if a is not type(None)]
-        return (args[0] if len(args) == 1 else typing.Union[tuple(args)]), True
+        optional = len(args) < len(typing.get_args(tp))
+        return (args[0] if len(args) == 1 else typing.Union[tuple(args)]), optional
     return tp, False
 
 
@@ -80,6 +81,9 @@ def _type(tp, where: dict) -> str:
             _type(typing.get_args(tp)[-1], where).replace("table", "tables", 1)
     elif isinstance(tp, type) and issubclass(tp, Section):
         text = f"table (`{where[tp]}`)"
+    elif origin in (typing.Union, types.UnionType):
+        names = [_type(a, where) for a in typing.get_args(tp)]
+        text = ", ".join(names[:-1]) + " or " + names[-1]
     else:
         text = _SCALARS.get(tp, getattr(tp, "__name__", str(tp)))
     return text + (" (optional)" if optional else "")

@@ -1,9 +1,9 @@
 """The mission: vehicle, site, start, target, models, plan, objective and path constraints.
 
-``Mission`` is the one data model of the library: the Python API builds it, a config file
-loads into it (``launchtraj.config``), and the trajectory builder, the initial guess, the
-results and the plots read it. Its validators check each section alone (pydantic) and then the
-sections against each other (``_cross_checks``): every error names its location.
+``Mission`` is the one data model of the library: the Python API builds it, a mission file
+loads into it (``launchtraj.mission.files``), and the trajectory builder, the initial guess,
+the results and the plots read it. Its validators check each section alone (pydantic) and then
+the sections against each other (``_cross_checks``): every error names its location.
 """
 
 from __future__ import annotations
@@ -59,6 +59,7 @@ class Mission(Section):
     @model_validator(mode="after")
     def _cross_checks(self):
         checks.plan_against_vehicle(self)
+        checks.design_values(self)
         checks.start_and_site(self)
         checks.objective_has_freedom(self)
         checks.reachable(self)
@@ -105,8 +106,9 @@ class Mission(Section):
     def ideal_delta_v(self) -> float:
         """Largest ideal (rocket-equation) delta-v of all stages [m/s]: at the propellant
         loads, or at their upper bounds when free. A free first-stage load without an upper
-        bound is bounded on the pad by lift-off (the weight stays below the sea-level thrust,
-        as ``config.checks.ideal_delta_v``); any other free load without one: infinite."""
+        bound is bounded on the pad by lift-off (the weight stays below the sea-level thrust;
+        ``checks.flyable_delta_v`` keeps a thrust-to-weight margin); any other free load
+        without one: infinite."""
         v = self.vehicle
         above = v.payload_mass_kg + (v.fairing.mass_kg if v.fairing else 0.0)
         total = 0.0
