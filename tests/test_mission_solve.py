@@ -264,9 +264,6 @@ def test_dynamic_pressure_limit_holds_at_every_node(solved):
     assert limited["gross_liftoff_mass"] > free["gross_liftoff_mass"]
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "seed_tsto GLOW moves by 1.01e-3 (0.10 %) from segments_factor 1 to 2: 282 126.05 kg -> "
-    "281 841.25 kg (measured 2026-12-16), above the 5e-4 target"))
 def test_seed_tsto_grid_convergence(solved):
     _, coarse = solved("seed_tsto")
     _, fine = solved("seed_tsto", segments_factor=2)

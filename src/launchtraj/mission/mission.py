@@ -14,7 +14,7 @@ from dataclasses import dataclass
 from pydantic import Field, model_validator
 
 from launchtraj.constants import G0, SEA_LEVEL_PRESSURE
-from launchtraj.mission import checks
+from launchtraj.mission import checks, orbits, staging
 from launchtraj.mission.base import Section
 from launchtraj.mission.environment import Environment
 from launchtraj.mission.plan import Plan
@@ -55,6 +55,11 @@ class Mission(Section):
         "'min_propellant', 'min_gross_mass' or 'max_payload'"))
     path_constraints: PathConstraints = Field(default_factory=PathConstraints, description=(
         "limits held at every node"))
+
+    @model_validator(mode="before")
+    @classmethod
+    def _starting_loads(cls, data):
+        return staging.fill_starting_loads(data)
 
     @model_validator(mode="after")
     def _cross_checks(self):
@@ -129,20 +134,7 @@ class Mission(Section):
         return total
 
     def required_delta_v(self) -> float:
-        """Delta-v to reach the target's perigee state from the pad with no losses [m/s].
-
-        The inertial insertion speed raised by the climb to the insertion radius (energy:
-        v_eq^2 = v_p^2 + 2 mu (1 / R - 1 / r_p)), less the pad's rotation speed; for a
-        transfer with a circularization burn, plus that burn at the apogee.
-        """
-        pl = self.planet
-        t = self.target
-        ins = t.insertion(pl)
-        v_inertial = ins["speed"] + pl.rotation_rate * ins["radius"]
-        climb = v_inertial ** 2 + 2.0 * pl.mu * (1.0 / pl.radius - 1.0 / ins["radius"])
-        dv = math.sqrt(climb) - pl.rotation_rate * pl.radius
-        if any(p.end == "transfer" for p in self.plan.phases):
-            apo = t.insertion(pl, "apogee")
-            v_apo = apo["speed"] + pl.rotation_rate * apo["radius"]
-            dv += math.sqrt(pl.mu / apo["radius"]) - v_apo
-        return dv
+        """Delta-v to reach the target from the pad with no losses [m/s]
+        (``orbits.insertion_delta_v``; with the circularization, finite or impulsive)."""
+        return orbits.insertion_delta_v(self.target, self.planet, orbits.flies_transfer(self)
+                                        or orbits.impulsive_delta_v(self) > 0.0)

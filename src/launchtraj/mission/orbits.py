@@ -8,6 +8,8 @@ in the mass budget.
 
 from __future__ import annotations
 
+import math
+
 
 def flies_transfer(mission) -> bool:
     """The plan has a phase ending on the transfer orbit (a finite circularization)."""
@@ -26,3 +28,17 @@ def impulsive_delta_v(mission) -> float:
     if t.kind != "perigee_apogee" or t.circularization != "impulsive":
         return 0.0
     return t.circularization_delta_v(mission.planet)
+
+
+def insertion_delta_v(target, planet, circularize: bool) -> float:
+    """Delta-v [m/s] to reach the target's perigee state from the pad with no losses: the
+    inertial insertion speed raised by the climb to the insertion radius (energy:
+    v_eq^2 = v_p^2 + 2 mu (1 / R - 1 / r_p)), less the pad's rotation speed; with
+    ``circularize``, plus the circularization burn at the apogee."""
+    ins = target.insertion(planet)
+    v_inertial = ins["speed"] + planet.rotation_rate * ins["radius"]
+    climb = v_inertial ** 2 + 2.0 * planet.mu * (1.0 / planet.radius - 1.0 / ins["radius"])
+    dv = math.sqrt(climb) - planet.rotation_rate * planet.radius
+    if circularize:
+        dv += target.circularization_delta_v(planet)
+    return dv

@@ -86,17 +86,24 @@ def seed_ssto(plan: str = "guidance", grid: str = "coarse", **changes) -> Missio
 
 
 SEED_TSTO_STAGES = [
-    {"name": "first", "dry_mass_kg": 25.0e3, "propellant_mass_kg": 240.0e3,
-     "propellant_mass_free": True, "reference_area_m2": 37.5,
+    {"name": "first", "dry_mass_kg": 25.0e3, "propellant_mass_free": True,
+     "reference_area_m2": 37.5,
      "engine": {"isp_vacuum_s": 400.0, "mass_flow_max_kg_s": 1990.0,
                 "nozzle_exit_area_m2": 10.0}},
-    {"name": "second", "dry_mass_kg": 4.0e3, "propellant_mass_kg": 80.0e3,
-     "propellant_mass_free": True, "reference_area_m2": 37.5,
+    {"name": "second", "dry_mass_kg": 4.0e3, "propellant_mass_free": True,
+     "reference_area_m2": 37.5,
      "engine": {"isp_vacuum_s": 400.0, "mass_flow_max_kg_s": 250.0,
                 "nozzle_exit_area_m2": 2.0}},
 ]
 """The seed vehicle split in two (the P2 vehicle): the seed's first-stage engine with 25 t dry,
-a 250 kg/s, 2 m^2 upper stage of 4 t dry; propellant loads free."""
+a 250 kg/s, 2 m^2 upper stage of 4 t dry; propellant loads free, starting from the staging
+estimate (``mission.staging``)."""
+
+
+TSTO_GRID = {"bilinear_tangent": 20}
+"""The upper stage's bilinear tangent phase burns about 300 s: 20 segments (with the default
+10 its re-integration mismatch is 3.6e-3, with 20 1.5e-4, and GLOW changes by 7.7e-5 when the
+grid doubles)."""
 
 
 def seed_tsto(payload_mass_kg: float = 10.0e3, **changes) -> Mission:
@@ -105,7 +112,8 @@ def seed_tsto(payload_mass_kg: float = 10.0e3, **changes) -> Mission:
     data = {"name": "tsto_seed", "description": "two-stage version of the seed SSTO",
             "vehicle": {"stages": SEED_TSTO_STAGES, "payload_mass_kg": payload_mass_kg},
             "target": {"kind": "circular", "altitude_m": 200.0e3},
-            "plan": {"phases": guidance_phases("first", "burnout", upper_stage="second")},
+            "plan": {"phases": guidance_phases("first", "burnout", upper_stage="second",
+                                               grid=TSTO_GRID)},
             "objective": "min_gross_mass"}
     data.update(changes)
     return Mission.model_validate(data)

@@ -54,8 +54,9 @@ class Stage(Section):
 
     name: str = Field(min_length=1, description="stage name, used by the plan")
     dry_mass_kg: float = Field(gt=0.0, description="dry (empty) mass, dropped at separation")
-    propellant_mass_kg: float = Field(gt=0.0, description=(
-        "propellant load (the starting value when free)"))
+    propellant_mass_kg: float | None = Field(None, gt=0.0, description=(
+        "propellant load; when free its starting value (omitted: the ideal-staging estimate "
+        "of launchtraj.mission.staging)"))
     propellant_mass_free: bool = Field(False, description=(
         "the propellant load is a design variable (objectives minimum propellant / GLOW)"))
     propellant_mass_min_kg: float | None = Field(None, gt=0.0, description=(
@@ -70,6 +71,11 @@ class Stage(Section):
     def _bounds(self):
         lo, hi, mp = (self.propellant_mass_min_kg, self.propellant_mass_max_kg,
                       self.propellant_mass_kg)
+        if mp is None:
+            if not self.propellant_mass_free:
+                raise ValueError("propellant_mass_kg is required for a fixed load "
+                                 "(propellant_mass_free = false)")
+            return self
         if lo is not None and hi is not None and not lo < hi:
             raise ValueError(f"propellant_mass_min_kg ({lo}) must be below "
                              f"propellant_mass_max_kg ({hi})")

@@ -52,7 +52,10 @@ def estimates(mission, flight) -> dict[str, PhaseEstimate]:
         t0, t1 = flown.t_start, flown.t_end
         d = max(t1 - t0, 1.0)
         y0, y1 = flown.state(t0)[:, 0], flown.state(t1)[:, 0]
-        bounds = (max(0.5, 0.05 * d), max(4.0 * d, d + 100.0))
+        # below half the propagated duration, so a phase the guess flew for almost no time
+        # (a stage that burned out before it) starts inside its bounds
+        bounds = (max(1e-3, min(max(0.5, 0.05 * d), 0.5 * (t1 - t0))),
+                  max(4.0 * d, d + 100.0))
         if spec.kind == "vertical_liftoff":
             bounds = (0.5, max(60.0, 4.0 * d))
         out[spec.name] = PhaseEstimate(t0, d, dict(zip(STATES_2D, y0)),

@@ -33,14 +33,22 @@ def _set_control(phase, name, values, t):
         phase.set_val(path, np.clip(phase.get_val(path), lower, upper))
 
 
+def _within(duration: float, bounds) -> float:
+    """The propagated duration clipped to the phase's duration bounds (a phase the guess flew
+    for no time, e.g. a gravity turn after which the stage had already burned out)."""
+    lo, hi = bounds if bounds is not None else (None, None)
+    return float(np.clip(duration, 1e-3 if lo is None else lo, np.inf if hi is None else hi))
+
+
 def set_flight_guess(traj, mission, flight) -> None:
     """Set every ascent phase of ``traj`` from ``flight`` (call after ``prob.setup()``)."""
     for spec in mission.plan.phases:
         phase = traj.phases._get_subsystem(spec.name)
         flown = flight.phases[spec.name]
-        t0, t1 = flown.t_start, flown.t_end
-        phase.set_time_val(initial=t0, duration=max(t1 - t0, 1e-3), units="s")
-        t = node_times(phase, t0, max(t1 - t0, 1e-3))
+        t0, duration = flown.t_start, _within(flown.t_end - flown.t_start,
+                                              phase.time_options["duration_bounds"])
+        phase.set_time_val(initial=t0, duration=duration, units="s")
+        t = node_times(phase, t0, duration)
         y = flown.state(t)
         for name in phase_states(spec):
             phase.set_state_val(name, y[_ROW[name]], time_vals=t)
@@ -48,13 +56,16 @@ def set_flight_guess(traj, mission, flight) -> None:
             _set_control(phase, "pitch", flown.pitch(t), t)
             if spec.throttle == "free":
                 _set_control(phase, "throttle", np.ones_like(t), t)
+        # a phase the propagation did not fly (after a failure: a stand-still estimate) has
+        # no design values; its parameters keep the mission's starting values
         params = flown.params
-        if spec.kind == "vertical_liftoff":
+        if spec.kind == "vertical_liftoff" and "liftoff_altitude" in params:
             phase.set_parameter_val("liftoff_altitude", params["liftoff_altitude"])
         if spec.kind == "bilinear_tangent":
             for name in ("xi", "pitch_initial", "pitch_final"):
-                phase.set_parameter_val(name, params[name])
-        if spec.kind == "linear_pitch_over":
+                if name in params:
+                    phase.set_parameter_val(name, params[name])
+        if spec.kind == "linear_pitch_over" and "delta_theta_lpo" in params:
             traj.set_parameter_val("delta_theta_lpo", params["delta_theta_lpo"])
 
 
