@@ -60,14 +60,17 @@ def test_example_ascent_ode_point():
 
 
 def test_example_ssto_seed_quick():
-    """examples/ssto_seed/ssto_seed.py --quick: coarse grids, shorter COBYLA budget."""
+    """examples/ssto_seed/ssto_seed.py --quick: coarse grids (presets.seed_ssto(plan,
+    'coarse')), shorter COBYLA budget; every collocation optimum re-integrated."""
     rows = runpy.run_path(str(EXAMPLES_DIR / "ssto_seed" / "ssto_seed.py"))["main"](quick=True)
     by_key = {r["label"][1]: r for r in rows}
     for key in "bcd":
         r = by_key[key]
         assert r["converged"], r["label"]
-        assert r["simulate"] < 1e-3
+        assert r["mismatch"] < 1e-3  # verify_flight: kernel re-integration, every phase end
         assert abs(r["final_altitude"] - 200e3) < 1.0
+        # the re-integrated history spans the collocated flight
+        assert r["reintegrated"]["time"][-1] == pytest.approx(r["history"]["time"][-1])
     # free pitch contains the guidance laws' pitch histories; free throttle contains free pitch
     assert by_key["c"]["propellant_mass"] <= by_key["b"]["propellant_mass"] * 1.001
     assert by_key["d"]["propellant_mass"] < by_key["c"]["propellant_mass"]
