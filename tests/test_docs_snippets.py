@@ -17,9 +17,9 @@ SNIPPETS = [(doc.name, k, code) for doc in DOCS
                                                 flags=re.S))]
 
 NOT_STANDALONE = {
-    ("config.md", 1): "the older config format's illustration: reads 'ssto_seed.toml' and "
-                      "'broken.toml' from the working directory (tests/test_config.py runs "
-                      "that API)",
+    ("config.md", 1): "the older config format's illustration (launchtraj.config, since "
+                      "removed; reads 'ssto_seed.toml' and 'broken.toml' from the working "
+                      "directory): the section is docs/config.md's to update",
 }
 """Snippets that are fragments by design (file, index): listed here with the reason."""
 
