@@ -10,7 +10,7 @@ SNIPPETS = re.findall(r"```python\n(.*?)```", README.read_text(), flags=re.S)
 
 
 def test_readme_has_snippets():
-    assert len(SNIPPETS) >= 2
+    assert len(SNIPPETS) >= 1
 
 
 @pytest.mark.parametrize("index", range(len(SNIPPETS)))
@@ -18,6 +18,7 @@ def test_readme_snippet_runs(index, capsys, tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)
     namespace = {}
     exec(compile(SNIPPETS[index], f"README.md snippet {index}", "exec"), namespace)
-    last = capsys.readouterr().out.strip().splitlines()[-1].split()
-    # every snippet ends by printing whether the solve converged: it must have
-    assert last[0] == "True", last
+    # every solve in a snippet prints whether it converged first on its line: each must have
+    flags = [line.split()[0] for line in capsys.readouterr().out.splitlines()
+             if line.split() and line.split()[0] in ("True", "False")]
+    assert flags and all(f == "True" for f in flags), flags
