@@ -122,7 +122,11 @@ def test_payload_is_objective_and_margin(solved):
     name, value = res["objective"]
     assert name == "max_payload"
     assert res["payload_mass"] == pytest.approx(value, rel=1e-12)
-    assert res["propellant"]["second"]["margin"] >= -1e-6
+    # the margin >= 0 constraint (ref 1e3 kg, MissionTrajectoryGroup) holds to IPOPT's
+    # constr_viol_tol 1e-8 in scaled units, i.e. 1e-5 kg; and within what solve() reports
+    tol = 1.0e-8 * 1.0e3
+    assert res["propellant"]["second"]["margin"] >= -tol
+    assert -res["propellant"]["second"]["margin"] <= res["constraint_violation"] * 1.0e3 + 1e-12
 
 
 def test_main_writes_outputs(tmp_path, monkeypatch, solved):
