@@ -17,11 +17,12 @@ SNIPPETS = [(doc.name, k, code) for doc in DOCS
                                                 flags=re.S))]
 
 NOT_STANDALONE = {
-    ("config.md", 1): "the older config format's illustration (launchtraj.config, since "
-                      "removed; reads 'ssto_seed.toml' and 'broken.toml' from the working "
-                      "directory): the section is docs/config.md's to update",
+    "from launchtraj.config import": "the older config format's illustration (launchtraj.config, "
+                                     "since removed; it reads 'ssto_seed.toml' and "
+                                     "'broken.toml' from the working directory): the section "
+                                     "is docs/config.md's to update",
 }
-"""Snippets that are fragments by design (file, index): listed here with the reason."""
+"""Snippets that cannot run as written, recognized by a line they contain, with the reason."""
 
 
 def test_docs_have_snippets():
@@ -32,9 +33,10 @@ def test_docs_have_snippets():
 @pytest.mark.parametrize("name, index", [(n, k) for n, k, _ in SNIPPETS],
                          ids=[f"{n}-{k}" for n, k, _ in SNIPPETS])
 def test_docs_snippet_runs(name, index, tmp_path, monkeypatch):
-    if (name, index) in NOT_STANDALONE:
-        pytest.skip(NOT_STANDALONE[name, index])
     code = next(c for n, k, c in SNIPPETS if (n, k) == (name, index))
+    for line, reason in NOT_STANDALONE.items():
+        if line in code:
+            pytest.skip(reason)
     for top in ("examples", "docs", "benchmarks", "tests"):
         (tmp_path / top).symlink_to(ROOT / top, target_is_directory=True)
     monkeypatch.chdir(tmp_path)
