@@ -162,7 +162,8 @@ def one_size(scale: int, transcription: str, repeats: int, name: str = "ssto") -
         "status": [r["status"] for r in runs], "wall": med["wall"], "build": med["total"]
         - med["wall"], "coloring": med["coloring"], "per_iter": statistics.median(per_iter),
         "per_iter_no_coloring": statistics.median(per_iter_nc), "t_model": t_model,
-        "t_totals": t_totals, "per_iter_om": per_iter_om, "om_share": est / (med["wall"] - med["coloring"]),
+        "t_totals": t_totals, "per_iter_om": per_iter_om,
+        "om_share": est / (med["wall"] - med["coloring"]),
         "propellant_mass": statistics.median(r["propellant_mass"] for r in runs),
         "guess": runs[0]["guess"],
     }
