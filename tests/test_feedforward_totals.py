@@ -5,20 +5,18 @@ The reference is OpenMDAO's general machinery on the same problem at the same po
 driver's ``_compute_totals`` (linear solves, driver scaling) for the values.
 """
 
-from pathlib import Path
-
 import numpy as np
 import openmdao.api as om
 import pytest
 from openmdao.utils.coloring import _get_total_jac_sparsity
 from openmdao.utils.om_warnings import DerivativesWarning
+from missions import quiet
 
-from launchtraj import ascent
-from launchtraj.config import load
-from launchtraj.config.to_case import to_ascent_case
+from launchtraj.mission.presets import p1, p2, seed_ssto
 from launchtraj.solvers import IpoptDriver
 from launchtraj.solvers.column_coloring import color_columns
 from launchtraj.solvers.feedforward_totals import FeedForwardTotals, ineligibility
+from launchtraj.trajectory.solve import build_problem
 
 
 def _names(driver):
@@ -48,20 +46,19 @@ def _compare_with_openmdao(prob):
     return sp, ff
 
 
-P1 = Path(__file__).resolve().parents[1] / "benchmarks" / "p1.toml"
+MISSIONS = {
+    "guidance-radau": (seed_ssto, {}),                      # five phases, linkages, rise ODE
+    "guidance-gl": (seed_ssto, {"transcription": "gauss-lobatto"}),
+    "pitch-throttle": (lambda: seed_ssto("free_pitch_throttle"), {}),
+    "p1": (lambda: p1(segments=4), {}),                     # in-flight start, indices
+    "p2": (lambda: p2(segments=4), {}),                     # two stages, a drop, mass budget
+}
 
 
-@pytest.mark.parametrize("kwargs", [
-    {"plan": "guidance"},                                   # five phases, linkages, rise ODE
-    {"plan": "guidance", "transcription": "gauss-lobatto"},
-    {"plan": "free_pitch_throttle"},
-    {"p1": True, "num_segments": {"ascent": 4}},            # in-flight start, free m0, indices
-], ids=["guidance-radau", "guidance-gl", "pitch-throttle", "p1"])
-def test_ascent_problems_match_openmdao(kwargs):
-    kwargs = dict(kwargs)
-    if kwargs.pop("p1", False):
-        kwargs["case"] = to_ascent_case(load(P1))
-    prob, _, _ = ascent.build_problem(**kwargs)
+@pytest.mark.parametrize("name", list(MISSIONS))
+def test_mission_problems_match_openmdao(name):
+    make, kwargs = MISSIONS[name]
+    prob, _ = quiet(build_problem, make(), **kwargs)
     _, ff = _compare_with_openmdao(prob)
     assert ff.num_colors <= 17  # 14-17 colors at every grid size: the coloring does the work
 
@@ -104,11 +101,11 @@ def test_driver_solves_the_same_with_either_totals():
     """The seed case, coarse grid: same iterations, same optimum to round-off."""
     runs = {}
     for totals in ("auto", "openmdao"):
-        prob, _, _ = ascent.build_problem(plan="guidance",
-                                          driver_options={"totals": totals})
+        prob, _ = quiet(build_problem, seed_ssto(), driver_options={"totals": totals})
         prob.run_driver()
         runs[totals] = (prob.driver.totals_method, prob.driver.ipopt_status,
-                        prob.driver.ipopt_iterations, float(prob.get_val("liftoff_mass")[0]))
+                        prob.driver.ipopt_iterations,
+                        float(prob.get_val("total_propellant_mass")[0]))
     assert runs["auto"][0] == "feedforward"
     assert runs["openmdao"][0] == "openmdao"
     assert runs["auto"][1] == runs["openmdao"][1] == 0

@@ -1,145 +1,418 @@
-"""AscentTrajectoryGroup, the MDAO face: embedded in a user Problem, total derivatives right.
+"""MissionTrajectoryGroup, the MDAO face: embedded in a user Problem, total derivatives right.
 
-The seed SSTO (guidance plan, default coarse grid) is solved inside a user model where an
-IndepVarComp feeds the group's promoted vehicle inputs; then ``check_totals`` compares the
-analytic total derivatives of every driver response (objective, final-state and final-mass
-constraints, linkages, collocation defects) with respect to isp, mass_flow_max, dry_mass and
-reference_area against central finite differences and complex step through the whole
-trajectory. In collocation the objective (initial mass) and the final-state constraints are
-design variables themselves, so their totals with respect to the vehicle are exactly 0 (and
-the final-mass margin's is -1 w.r.t. dry_mass); the vehicle enters through the defects, which
-is what an MDAO optimizer differentiates. The group's output component is checked too.
+A user model's IndepVarComp feeds the group's promoted vehicle inputs (``<stage>:isp``, ...,
+``payload_mass``); ``set_model_guess`` propagates the plan with the values the model has, and
+the driver solves. Checked:
+
+- the seed SSTO solved inside the user model is the optimum ``solve(mission)`` finds;
+- the guess takes the connected values and leaves them as they are (the older layer's
+  ``set_group_guess`` overwrote them), and two upstream mass flows give two optima, each
+  flown at its own mass flow;
+- ``check_totals`` of every driver response (objective, mass budget, final-state, linkage and
+  collocation constraints) and of the group's outputs (``gross_liftoff_mass``,
+  ``final_altitude``, ``max_dynamic_pressure``, the propellant used and margins, ...) with
+  respect to every promoted vehicle input, against central finite differences and complex
+  step through the whole trajectory: a one-stage mission (the seed SSTO at its optimum) and a
+  two-stage one (benchmark P2 on 4 segments per phase, at the guess), where each stage's
+  quantities must reach exactly the phases it flies and the mass budget's drop. In
+  collocation the final state is made of design variables, so its totals with respect to
+  the vehicle are exactly 0; the vehicle enters through the defects and the mass budget,
+  which is what an MDAO optimizer differentiates;
+- the figures component's partials and KS value, and totals under a user's assembled
+  DirectSolver.
 """
-
-import warnings
 
 import numpy as np
 import openmdao.api as om
 import pytest
+from missions import quiet, with_segments
 from partials import worst_relative_error
 
-from launchtraj import ascent
-from launchtraj.group import AscentOutputsComp, AscentTrajectoryGroup
-from launchtraj.solvers import IpoptDriver
+from launchtraj.mission.presets import p2, seed_ssto
+from launchtraj.phases.common import VEHICLE_PARAMETERS
+from launchtraj.solvers import make_driver, settings
+from launchtraj.trajectory.group import MissionTrajectoryGroup
+from launchtraj.shooting.flight import guess_flight
+from launchtraj.trajectory.guess import model_values, set_flight_guess, set_model_guess
+from launchtraj.trajectory.outputs import FlightFiguresComp
+from launchtraj.trajectory.solve import build_problem, solve
 
-WRT = {"isp": ("s", 400.0), "mass_flow_max": ("kg/s", 1990.0), "dry_mass": ("kg", 35.0e3),
-       "reference_area": ("m**2", 37.5)}
+SEED = seed_ssto()
+UNITS = {**VEHICLE_PARAMETERS, "dry_mass": "kg"}
+"""The promoted stage inputs fed from upstream (the propellant load stays the group's design
+variable) and their units."""
+OUTPUTS = ("gross_liftoff_mass", "total_propellant_mass", "delivered_payload_mass",
+           "liftoff_mass_error", "final_altitude", "final_speed_out",
+           "final_flight_path_angle_out", "max_dynamic_pressure")
+"""Outputs of the group whose totals are checked (plus each stage's used and margin)."""
 
-# Central differences with a relative step 1e-6: truncation ~ (1e-6)^2 f''' and round-off
-# ~ 1e-16 |f| / 1e-6 ~ 1e-10 relative; measured worst 1.8e-7 (a speed defect w.r.t. the
-# reference area, whose entries are 1e-3 of the largest ones). 1e-5 leaves margin for that.
+# Central differences with a relative step h = 1e-6, compared in scaled sensitivities J |x|
+# (the response's change for a relative change of the input): there the truncation error is
+# ~ h^2 |x^3 d3f/dx3| / 6 and the round-off ~ eps |f| / h = 2e-10 |f|, the same for EVERY
+# input of a response f. A block is held to FD_RTOL of its own scale, or of FD_FLOOR times the
+# response's largest scale when that is larger: a block 1e4 times less sensitive than the
+# response's most sensitive input (the nozzle exit area in the bilinear tangent phase, near
+# vacuum) is below what the step resolves, and complex step checks it instead. Measured worst:
+# 1.3e-7 of the block's own scale (seed SSTO, the drag-coefficient scale in the bilinear
+# tangent speed defects), 1.2e-6 of the floor (the nozzle exit area there, 6.7e-5 of its own
+# 1e-8 of the isp's), P2 6e-8; 1e-5 leaves a margin of 8 over the worst.
 FD_RTOL = 1.0e-5
-# Complex step has no subtractive error: measured 3e-16.
+FD_FLOOR = 1.0e-4
+# Complex step has no subtractive error: measured 4e-16 of each block's own scale (seed SSTO
+# and P2), with no floor.
 CS_RTOL = 1.0e-12
+
+
+def _driver():
+    return make_driver("ipopt", **settings.driver_options("ipopt", 0, None))
+
+
+def _embedded(mission, values, design_variables=True):
+    """A user Problem: IndepVarComp ``vehicle`` -> MissionTrajectoryGroup ``ascent``.
+
+    ``values``: {(stage or None, quantity): value} in ``UNITS`` (None: ``payload_mass``).
+    Set up for complex step, with the automatic guess from the model's values.
+    """
+    prob = om.Problem(reports=False)
+    ivc = prob.model.add_subsystem("vehicle", om.IndepVarComp())
+    prob.upstream = []
+    for (stage, q), val in values.items():
+        name, target = (q, q) if stage is None else (f"{stage}_{q}", f"{stage}:{q}")
+        ivc.add_output(name, val, units="kg" if stage is None else UNITS[q])
+        prob.model.connect(f"vehicle.{name}", f"ascent.{target}")
+        prob.upstream.append(name)
+    group = prob.model.add_subsystem("ascent", MissionTrajectoryGroup(
+        mission=mission, design_variables=design_variables))
+    prob.driver = _driver()
+    prob.driver.declare_coloring()
+    quiet(prob.setup, force_alloc_complex=True)
+    set_model_guess(prob, group, "ascent.")
+    return prob, group
+
+
+def _mission_values(mission, quantities=tuple(UNITS), payload=True):
+    values = {}
+    for stage in mission.vehicle.stages:
+        ode = stage.ode_values()
+        for q in quantities:
+            values[stage.name, q] = stage.dry_mass_kg if q == "dry_mass" else ode[q]
+    if payload:
+        values[None, "payload_mass"] = mission.vehicle.payload_mass_kg
+    return values
+
+
+def _val(prob, name):
+    return float(np.ravel(prob.get_val(name))[0])
 
 
 @pytest.fixture(scope="module")
 def solved():
-    prob = om.Problem(reports=False)
-    ivc = prob.model.add_subsystem("vehicle", om.IndepVarComp())
-    for name, (units, val) in WRT.items():
-        ivc.add_output(name, val, units=units)
-        prob.model.connect(f"vehicle.{name}", f"ascent.{name}")
-    prob.model.add_subsystem("ascent", AscentTrajectoryGroup(case=ascent.AscentCase()))
-    prob.driver = IpoptDriver(print_level=0, tol=1e-8, max_iter=300,
-                              ipopt_options={"mu_strategy": "adaptive"})
-    prob.driver.declare_coloring()
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore")
-        prob.setup(force_alloc_complex=True)
-        ascent.set_group_guess(prob, prob.model.ascent)
-        prob.run_driver()
+    """The seed SSTO embedded, every vehicle input fed from upstream at the mission's values."""
+    prob, _ = _embedded(SEED, _mission_values(SEED))
+    quiet(prob.run_driver)
     return prob
 
 
 def test_embedded_group_solves_the_seed_case(solved):
     prob = solved
     assert prob.driver.ipopt_status == 0, prob.driver.ipopt_message
-    m0 = float(prob.get_val("ascent.liftoff_mass")[0])
-    assert float(prob.get_val("ascent.propellant_mass")[0]) == pytest.approx(m0 - 35.0e3)
-    assert float(prob.get_val("ascent.final_altitude")[0]) == pytest.approx(200.0e3, abs=1e-3)
-    assert float(prob.get_val("ascent.final_speed")[0]) == pytest.approx(
-        ascent.AscentCase().target_speed, abs=1e-5)
-    assert abs(float(prob.get_val("ascent.final_mass_margin")[0])) < 1e-6
+    load = _val(prob, "ascent.ssto:propellant_mass")
+    m0 = _val(prob, "ascent.traj.liftoff.timeseries.mass")
+    assert _val(prob, "ascent.gross_liftoff_mass") == pytest.approx(35.0e3 + load, rel=1e-12)
+    assert m0 == pytest.approx(35.0e3 + load, rel=1e-9)
+    assert _val(prob, "ascent.total_propellant_mass") == load
+    assert _val(prob, "ascent.final_altitude") == pytest.approx(200.0e3, abs=1e-3)
+    target = SEED.target.insertion(SEED.planet)
+    assert _val(prob, "ascent.final_speed_out") == pytest.approx(target["speed"], abs=1e-5)
+    assert abs(_val(prob, "ascent.ssto:propellant_margin")) < 1e-6
+    assert abs(_val(prob, "ascent.liftoff_mass_error")) < 1e-6
     # KS upper bound of the nodal maximum, by at most ln(N) / rho * q_ref.
     q = np.concatenate([prob.get_val(f"ascent.traj.{p}.timeseries.dynamic_pressure")[:, 0]
-                        for p in ascent.PHASES])
-    ks = float(prob.get_val("ascent.max_dynamic_pressure")[0])
+                        for p in SEED.plan.names])
+    ks = _val(prob, "ascent.max_dynamic_pressure")
     assert q.max() <= ks <= q.max() + np.log(q.size) / 50.0 * 1.0e4
-    # Same assembly as build_problem: the same optimum (both IPOPT, tolerances 1e-8 / 1e-6).
-    res = ascent.solve(simulate=False)
-    assert res["liftoff_mass"] == pytest.approx(m0, rel=1e-6)
+    # Same assembly as build_problem: the same optimum (both IPOPT, the library's settings).
+    res = quiet(solve, SEED, verify=False)
+    assert res["objective"][1] == pytest.approx(load, rel=1e-6)
+    assert res["gross_liftoff_mass"] == pytest.approx(m0, rel=1e-6)
 
 
-def _worst(data):
+# --- the guess takes the model's vehicle, and leaves it as it is --------------------------------
+
+
+UPSTREAM = {("ssto", "mass_flow_max"): 2640.0, ("ssto", "isp"): 350.0}
+"""A sizing model's engine, far from the mission's 1990 kg/s and 400 s."""
+
+
+def _full_throttle_flow(prob, phase):
+    """(m0 - m_f) / duration of a full-throttle phase: the mass flow it flies."""
+    m = prob.get_val(f"ascent.traj.{phase}.timeseries.mass")[:, 0]
+    t = prob.get_val(f"ascent.traj.{phase}.timeseries.time")[:, 0]
+    return (m[0] - m[-1]) / (t[-1] - t[0])
+
+
+def test_model_guess_keeps_the_connected_vehicle_values():
+    """The older ``set_group_guess`` wrote the case's vehicle into the inputs, overwriting a
+    connected sizing model's; ``set_model_guess`` reads them and flies the guess with them."""
+    prob, _ = _embedded(SEED, UPSTREAM)
+    for (stage, q), val in UPSTREAM.items():
+        assert _val(prob, f"ascent.{stage}:{q}") == val
+        assert _val(prob, f"vehicle.{stage}_{q}") == val
+    quiet(prob.run_model)
+    for (stage, q), val in UPSTREAM.items():
+        assert _val(prob, f"ascent.{stage}:{q}") == val
+        for p in SEED.plan.names:
+            assert _val(prob, f"ascent.traj.{p}.parameter_vals:{q}") == val
+    # The guess was flown at the upstream mass flow (not at the mission's 1990 kg/s of the
+    # propagation that scaled the phases at setup).
+    for p in SEED.plan.names:
+        assert _full_throttle_flow(prob, p) == pytest.approx(2640.0, rel=1e-12), p
+
+
+def test_model_guess_survives_a_propagation_that_fails():
+    """1990 kg/s at 350 s: the seed's pitch-over is too steep for this thrust-to-weight and the
+    propagated gravity turn burns out below 50 km; the later phases get stand-still estimates
+    without design values (guess.set_flight_guess raised KeyError 'xi' on them)."""
+    prob, group = _embedded(SEED, {("ssto", "mass_flow_max"): 1990.0, ("ssto", "isp"): 350.0})
+    flight = guess_flight(SEED, values=model_values(prob, group, "ascent."))
+    assert flight.failure is not None and "gravity_turn" in flight.failure
+    assert not flight.phases["bilinear_tangent"].params
+    quiet(prob.run_model)
+    assert _val(prob, "ascent.ssto:isp") == 350.0
+    assert _full_throttle_flow(prob, "liftoff") == pytest.approx(1990.0, rel=1e-12)
+    xi = _val(prob, "ascent.traj.bilinear_tangent.parameter_vals:xi")
+    assert xi == pytest.approx(-0.01, rel=1e-12)  # the mission's starting value
+
+
+def _upstream_optimum(mdot):
+    prob, _ = _embedded(SEED, {("ssto", "mass_flow_max"): mdot, ("ssto", "isp"): 350.0})
+    quiet(prob.run_driver)
+    return {"status": prob.driver.ipopt_status, "message": prob.driver.ipopt_message,
+            "load": _val(prob, "ascent.ssto:propellant_mass"),
+            "t_f": float(prob.get_val("ascent.traj.bilinear_tangent.timeseries.time")[-1, 0]),
+            "final_altitude": _val(prob, "ascent.final_altitude"),
+            "vehicle": _val(prob, "vehicle.ssto_mass_flow_max"),
+            "input": _val(prob, "ascent.ssto:mass_flow_max")}
+
+
+def test_two_upstream_mass_flows_give_two_optima():
+    """2640 and 3000 kg/s at 350 s, fed from upstream: each optimum is flown at its own mass
+    flow, and they differ."""
+    optima = {mdot: _upstream_optimum(mdot) for mdot in (2640.0, 3000.0)}
+    for mdot, res in optima.items():
+        assert res["status"] == 0, res["message"]
+        assert res["vehicle"] == mdot and res["input"] == mdot
+        # full throttle at the upstream mass flow: load = mdot * burn time, all of it burned
+        assert res["load"] == pytest.approx(mdot * res["t_f"], rel=1e-9)
+        assert res["final_altitude"] == pytest.approx(200.0e3, abs=1e-3)
+    a, b = optima[2640.0], optima[3000.0]
+    # IPOPT's tolerance on the scaled objective (ref 1e5 kg) is 1e-6: 0.1 kg. Measured: 655.2
+    # vs 648.5 t; the burn times 248 vs 216 s.
+    assert abs(a["load"] - b["load"]) > 1.0e3
+    assert a["t_f"] > b["t_f"]
+
+
+# --- total derivatives with respect to the vehicle ------------------------------------------------
+
+
+def _analytic(d):
+    return d["J_fwd"] if "J_fwd" in d else d["J_rev"]  # OpenMDAO's mode 'auto' picks one
+
+
+def _scaled_blocks(data, x):
+    """(of, wrt) -> (error, scale) of each block in scaled sensitivities J |x_wrt| (the change
+    of the response for a relative change of the input; a zero input: J itself): error
+    max |J_an - J_ref| |x|, scale max |J_ref| |x|."""
     out = {}
-    for key, d in data.items():
-        ref = np.abs(d["J_fd"]).max()
-        out[key] = (np.abs(d["J_fwd"] - d["J_fd"]).max() / max(ref, 1e-12), ref)
+    for (of, w), d in data.items():
+        xw = abs(x[w]) or 1.0
+        out[of, w] = (np.abs(_analytic(d) - d["J_fd"]).max() * xw,
+                      np.abs(d["J_fd"]).max() * xw)
     return out
 
 
-@pytest.mark.parametrize("method,rtol", [("fd", FD_RTOL), ("cs", CS_RTOL)])
-def test_check_totals_wrt_vehicle_inputs(solved, method, rtol):
-    kw = {"form": "central", "step": 1e-6, "step_calc": "rel_avg"} if method == "fd" else {}
-    wrt = [f"vehicle.{n}" for n in WRT]
-    data = solved.check_totals(wrt=wrt, method=method, out_stream=None, **kw)
-    worst = _worst(data)
-    nonzero = {k: v for k, v in worst.items() if v[1] > 0.0}
-    # Each vehicle input reaches the defects of every phase.
-    for name in ("isp", "mass_flow_max", "reference_area"):
-        hit = {k[0].split(".")[2] for k in nonzero if k[1] == f"vehicle.{name}"}
-        assert set(ascent.PHASES) <= hit, (name, hit)
-    bad = {k: v for k, v in worst.items() if v[0] > rtol}
-    assert not bad, bad
-    margin = data["ascent.final_mass_margin", "vehicle.dry_mass"]
-    assert margin["J_fwd"].item() == -1.0
-    for of in ("ascent.liftoff_mass", "ascent.traj.bilinear_tangent.radius[final]"):
-        for w in wrt:
-            assert np.all(data[of, w]["J_fwd"] == 0.0)
+def _bad_blocks(data, x, rtol, floor):
+    """Blocks whose error exceeds ``rtol`` times their own scale, or times ``floor`` of the
+    largest scale of the same response when that is larger (``floor`` 0: the block's own)."""
+    blocks = _scaled_blocks(data, x)
+    row = {}
+    for (of, _), (_, scale) in blocks.items():
+        row[of] = max(row.get(of, 0.0), scale)
+    return {k: (err, scale, row[k[0]]) for k, (err, scale) in blocks.items()
+            if err > rtol * max(scale, floor * row[k[0]]) or (scale == 0.0 and err > 0.0)}
 
 
-def test_outputs_comp_partials():
+def _check(prob, mission, method):
+    """check_totals of the driver responses and of the group outputs w.r.t. every upstream
+    vehicle input and every stage's propellant load; returns both and the input values."""
+    wrt = [f"vehicle.{n}" for n in prob.upstream]
+    wrt += [f"ascent.{s.name}:propellant_mass" for s in mission.vehicle.stages]
+    x = {w: _val(prob, w) for w in wrt}
+    stages = [s.name for s in mission.vehicle.stages]
+    of = [f"ascent.{n}" for n in OUTPUTS]
+    of += [f"ascent.{s}:propellant_{k}" for s in stages for k in ("used", "margin")]
+    out = []
+    for outputs in (None, of):
+        data = {}
+        if method == "cs":
+            data = quiet(prob.check_totals, of=outputs, wrt=wrt, method="cs", out_stream=None)
+        else:
+            # A relative step is zero at a zero input (the seed's payload): that one gets an
+            # absolute 1 kg step (the payload only enters the linear mass budget).
+            for sub, kw in (([w for w in wrt if x[w] != 0.0], {"step_calc": "rel_avg",
+                                                                "step": 1e-6}),
+                            ([w for w in wrt if x[w] == 0.0], {"step_calc": "abs",
+                                                                "step": 1.0})):
+                if sub:
+                    data.update(quiet(prob.check_totals, of=outputs, wrt=sub, method="fd",
+                                      form="central", out_stream=None, **kw))
+        out.append(data)
+    return (*out, wrt, x)
+
+
+@pytest.fixture(scope="module")
+def p2_guess():
+    """Benchmark P2 on 4 segments per phase, embedded, at its guess (no solve)."""
+    mission = p2(segments=4)
+    prob, _ = _embedded(mission, _mission_values(mission))
+    quiet(prob.run_model)
+    return mission, prob
+
+
+@pytest.fixture(scope="module")
+def totals(solved, p2_guess):
+    out = {}
+
+    def get(which, method):
+        if (which, method) not in out:
+            mission, prob = (SEED, solved) if which == "seed_ssto" else p2_guess
+            out[which, method] = (mission, *_check(prob, mission, method))
+        return out[which, method]
+
+    return get
+
+
+@pytest.mark.parametrize("which", ["seed_ssto", "p2"])
+@pytest.mark.parametrize("method,rtol,floor", [("fd", FD_RTOL, FD_FLOOR), ("cs", CS_RTOL, 0.0)])
+def test_check_totals_wrt_vehicle_inputs(totals, which, method, rtol, floor):
+    mission, responses, outputs, wrt, x = totals(which, method)
+    assert len(responses) > 300
+    assert len(outputs) == len(wrt) * (len(OUTPUTS) + 2 * len(mission.vehicle.stages))
+    for data in (responses, outputs):
+        bad = _bad_blocks(data, x, rtol, floor)
+        assert not bad, bad
+    # Each stage's engine and aerodynamics reach the defects of every phase it flies, and of
+    # no other phase.
+    nonzero = {k for k, (_, scale) in _scaled_blocks(responses, x).items() if scale > 0.0}
+    for stage in mission.vehicle.stages:
+        flies = {p.name for p in mission.plan.phases if p.stage == stage.name}
+        for q in ("isp", "mass_flow_max", "reference_area"):
+            hit = {k[0].split(".")[2] for k in nonzero if k[1] == f"vehicle.{stage.name}_{q}"
+                   and ".collocation_constraint.defects:" in k[0]}
+            assert hit == flies, (stage.name, q, hit)
+
+
+@pytest.mark.parametrize("which", ["seed_ssto", "p2"])
+def test_output_totals_are_the_mass_budget_and_zero_through_the_final_state(totals, which):
+    """Exact values: the budget is linear in its inputs; the final state and the nodal dynamic
+    pressures are design variables (states) of the collocation, so the vehicle does not move
+    them. Analytic (J_fwd) and complex step (J_fd) alike."""
+    mission, _, outputs, wrt, _ = totals(which, "cs")
+    stages = [s.name for s in mission.vehicle.stages]
+    for key in ("J_fwd", "J_fd"):
+        def d(of, w, key=key):
+            block = outputs[f"ascent.{of}", w]
+            return (block[key] if key == "J_fd" else _analytic(block)).item()
+
+        for s in stages:
+            for q, coef in (("dry_mass", 1.0), ("propellant_mass", 1.0)):
+                w = f"vehicle.{s}_{q}" if q == "dry_mass" else f"ascent.{s}:{q}"
+                assert d("gross_liftoff_mass", w) == pytest.approx(coef, abs=1e-12)
+                assert d("liftoff_mass_error", w) == pytest.approx(-coef, abs=1e-12)
+            assert d("total_propellant_mass", f"ascent.{s}:propellant_mass") == pytest.approx(
+                1.0, abs=1e-12)
+            assert d(f"{s}:propellant_margin", f"ascent.{s}:propellant_mass") == \
+                pytest.approx(1.0, abs=1e-12)
+        assert d("gross_liftoff_mass", "vehicle.payload_mass") == pytest.approx(1.0, abs=1e-12)
+        assert d("delivered_payload_mass", "vehicle.payload_mass") == pytest.approx(
+            1.0, abs=1e-12)
+        for of in ("final_altitude", "final_speed_out", "final_flight_path_angle_out",
+                   "max_dynamic_pressure", *(f"{s}:propellant_used" for s in stages)):
+            for w in wrt:
+                assert d(of, w) == 0.0, (of, w)
+    if which == "p2":
+        # the separation drops the first stage: its dry mass and its unburned propellant
+        responses = totals(which, "cs")[1]
+        drop = sorted({of for of, _ in responses if of.endswith("drop_error:0")})
+        assert len(drop) == 1
+        for key in ("J_fwd", "J_fd"):
+            for w, coef in (("vehicle.first_dry_mass", 1.0), ("ascent.first:propellant_mass", 1.0),
+                            ("vehicle.second_dry_mass", 0.0),
+                            ("ascent.second:propellant_mass", 0.0)):
+                got = [(responses[of, w]["J_fd"] if key == "J_fd"
+                        else _analytic(responses[of, w])).item() for of in drop]
+                assert got == [pytest.approx(coef, abs=1e-12)], (w, got)
+
+
+def test_figures_comp_partials_and_ks_value():
     rng = np.random.default_rng(11)
     prob = om.Problem(reports=False)
-    comp = prob.model.add_subsystem("out", AscentOutputsComp(planet_radius=6378.135e3,
-                                                             num_q=2), promotes=["*"])
+    comp = prob.model.add_subsystem("fig", FlightFiguresComp(planet_radius=6378.135e3,
+                                                             phases=["a", "b"]),
+                                    promotes=["*"])
     ivc = om.IndepVarComp()
     ivc.add_output("q0", 3.0e4 * rng.uniform(0.2, 1.0, 7), units="Pa")
     ivc.add_output("q1", 3.0e4 * rng.uniform(0.2, 1.0, 5), units="Pa")
     prob.model.add_subsystem("ivc", ivc)
-    prob.model.connect("ivc.q0", "q_0")
-    prob.model.connect("ivc.q1", "q_1")
+    prob.model.connect("ivc.q0", "q:a")
+    prob.model.connect("ivc.q1", "q:b")
     prob.setup(force_alloc_complex=True)
-    prob.set_val("initial_mass", 4.6e5)
     prob.set_val("final_radius", 6.58e6)
-    prob.set_val("final_mass", 3.51e4)
+    prob.set_val("final_speed", 7.3e3)
+    prob.set_val("final_flight_path_angle", 1e-3)
     prob.run_model()
     q = np.concatenate([prob.get_val("ivc.q0"), prob.get_val("ivc.q1")])
-    ks = float(prob.get_val("max_dynamic_pressure")[0])
+    ks = _val(prob, "max_dynamic_pressure")
     assert ks == pytest.approx(1e4 * np.log(np.sum(np.exp(50.0 * q / 1e4))) / 50.0, rel=1e-12)
-    assert float(prob.get_val("final_mass_margin")[0]) == pytest.approx(100.0)
+    assert q.max() <= ks <= q.max() + np.log(q.size) / 50.0 * 1e4
+    assert _val(prob, "final_altitude") == pytest.approx(6.58e6 - 6378.135e3, rel=1e-15)
+    assert _val(prob, "final_speed_out") == 7.3e3
+    assert _val(prob, "final_flight_path_angle_out") == 1e-3
     data = prob.check_partials(method="cs", out_stream=None)
     for key, d in data[comp.pathname].items():
         np.testing.assert_allclose(d["J_fwd"], d["J_fd"], rtol=1e-12, atol=1e-14, err_msg=key)
 
 
+TINY = {"liftoff": 2, "pitch_over": 2, "decay": 2, "gravity_turn": 2, "bilinear_tangent": 3}
+
+
 @pytest.mark.parametrize("transcription", ["radau", "gauss-lobatto"])
 def test_totals_with_an_assembled_direct_solver(transcription):
     """A user's DirectSolver (assembled jacobian) around the group gives the same totals as FD
-    (the final-state outputs are taken by positive src_indices: a negative one loses the chain
-    rule there in OpenMDAO 3.45)."""
-    tiny = {"liftoff": 2, "pitch_over": 2, "decay": 2, "gravity_turn": 2, "bilinear_tangent": 3}
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore")
-        prob, _, _ = ascent.build_problem(num_segments=tiny, transcription=transcription)
-        prob.model.linear_solver = om.DirectSolver(assemble_jac=True)
-        prob.setup(mode="fwd")
-        ascent.set_group_guess(prob, prob.model, "shooting")
-        prob.run_model()
-        n = prob.get_val("traj.bilinear_tangent.timeseries.mass").size
-        assert prob.get_val("final_mass_margin")[0] == pytest.approx(
-            prob.get_val("traj.bilinear_tangent.timeseries.mass")[n - 1, 0] - 35.0e3)
-        data = prob.check_totals(method="fd", form="central", step=1e-6, step_calc="rel_avg",
-                                 out_stream=None, compact_print=True, driver_scaling=False)
-    assert worst_relative_error(data) < 1e-4  # measured 2.6e-7 (Radau): the central-difference truncation error
+    (the final-state and mass-budget inputs are taken by positive src_indices: a negative one
+    loses the chain rule there in OpenMDAO 3.45)."""
+    mission = with_segments(SEED, TINY)
+    prob, group = quiet(build_problem, mission, transcription=transcription)
+    prob.model.linear_solver = om.DirectSolver(assemble_jac=True)
+    quiet(prob.setup, mode="fwd", force_alloc_complex=True)
+    set_flight_guess(group.traj, mission, group.flight)
+    quiet(prob.run_model)
+    mass = prob.get_val("traj.bilinear_tangent.timeseries.mass")[:, 0]
+    radius = prob.get_val("traj.bilinear_tangent.timeseries.radius")[:, 0]
+    m0 = prob.get_val("traj.liftoff.timeseries.mass")[0, 0]
+    assert _val(prob, "ssto:propellant_used") == pytest.approx(m0 - mass[-1], rel=1e-12)
+    assert _val(prob, "final_altitude") == pytest.approx(radius[-1] - SEED.planet.radius,
+                                                         rel=1e-12)
+    data = quiet(prob.check_totals, method="fd", form="central", step=1e-6,
+                 step_calc="rel_avg", out_stream=None, compact_print=True, driver_scaling=False)
+    # measured 2.5e-7 (Radau), 3.3e-7 (Gauss-Lobatto): the central-difference truncation error
+    assert worst_relative_error(data) < 1e-4
+    # The group's outputs through the last timeseries row and the KS over every node, w.r.t.
+    # the design variables, by complex step: central differences cannot resolve them here (a
+    # relative step of a radius is 6 m, over which the KS aggregate of q is strongly curved:
+    # truncation 1e-4; the decay's duration moves q by 1e-10 of its size: round-off 1e-2).
+    figures = quiet(prob.check_totals, of=["final_altitude", "ssto:propellant_used",
+                                           "max_dynamic_pressure"], method="cs",
+                    out_stream=None, compact_print=True)
+    assert sum(np.abs(d["J_fd"]).max() > 0 for d in figures.values()) >= 16
+    assert worst_relative_error(figures) < 1e-12  # measured 1.2e-14

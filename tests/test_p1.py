@@ -1,27 +1,28 @@
-"""Benchmark P1 in the library, and the AscentCase fields it needs.
+"""Benchmark P1 in the library (``mission.presets.p1``), and the mission fields it needs.
 
-P1 (shared/BENCHMARKS.md): free pitch from an in-flight start, exponential atmosphere b with
+P1 (benchmarks/README.md): free pitch from an in-flight start, exponential atmosphere b with
 pressure, constant Cd 0.5, P1's rotation rate; one ascent phase, Radau order 3 on K equal
 segments. Checked against the independent CasADi peer (benchmarks/p1_casadi.py, LGR
 collocation of the same equations written without launchtraj): its objective at K = 16 and 33
-stored below, and (optional cross-check) the peer run live when casadi is installed.
-Also: the constant-Cd and custom exponential-atmosphere ODE options against closed forms,
-the case validation messages, design_bounds / design_fixed, the optimizer and recorder
-keywords.
+stored below, and the peer run live. Also: the constant-Cd and custom exponential-atmosphere
+ODE options against closed forms, the mission validation messages (located), design bounds
+and fixed design values reaching the driver, the optimizer and recorder keywords.
 """
 
 import sys
-import warnings
 from pathlib import Path
 
 import numpy as np
 import openmdao.api as om
 import pytest
+from missions import quiet, revised
+from pydantic import ValidationError
 
-from launchtraj import ascent
 from launchtraj.constants import G0
+from launchtraj.mission.presets import p1, seed_ssto
 from launchtraj.odes.ascent_2d import Ascent2DODE
 from launchtraj.odes.vertical_rise import VerticalRiseODE
+from launchtraj.trajectory.solve import build_problem, solve
 
 # Objective (initial mass, kg) of the CasADi peer, measured on 2026-12-13 with
 # `solve_p1(3 * K + 1, num_intervals=K)` from benchmarks/p1_casadi.py (CasADi + IPOPT,
@@ -33,48 +34,52 @@ PEER_OBJECTIVE = {16: 450824.466, 33: 450831.766}
 # and pitch-rate continuity, so only the discretization error separates them: the peer
 # itself moves by 7.3 kg (0.0016 %) from K = 16 to 33. 0.05 % (225 kg) is the brief's bound.
 RTOL_PEER = 5.0e-4
-
-
-def _solve(case, **kw):
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore")
-        return ascent.solve(case, **kw)
+P1_RADIUS = 6378.135e3
+"""P1's planet radius [m] (benchmarks/README.md)."""
+P1_DRY = 35.0e3
+"""The seed vehicle's dry mass [kg]: P1's final mass (no payload)."""
 
 
 @pytest.fixture(scope="module")
-def p1():
-    return {k: _solve(ascent.p1_case(), num_segments=k, simulate=False) for k in (16, 33)}
+def p1_solutions():
+    return {k: quiet(solve, p1(segments=k), verify=False) for k in (16, 33)}
 
 
 @pytest.mark.parametrize("k", [16, 33])
-def test_p1_objective_matches_the_casadi_peer(p1, k):
-    res = p1[k]
+def test_p1_objective_matches_the_casadi_peer(p1_solutions, k):
+    res = p1_solutions[k]
     assert res["success"] and res["converged"], res["ipopt_message"]
-    assert res["phases"] == ("ascent",) and res["guess"].startswith("rough")
-    assert res["liftoff_mass"] == pytest.approx(PEER_OBJECTIVE[k], rel=RTOL_PEER)
+    assert tuple(res["phases"]) == ("ascent",) and res["guess"]["kind"] == "propagation"
+    # The peer minimizes the initial mass; the library the propellant load, which differs
+    # from it by the fixed dry mass: compare the initial mass itself.
+    m0 = float(res["prob"].get_val("traj.ascent.timeseries.mass")[0, 0])
+    assert m0 == pytest.approx(PEER_OBJECTIVE[k], rel=RTOL_PEER)
+    assert res["gross_liftoff_mass"] == pytest.approx(m0, rel=1e-9)
+    assert res["objective"] == ("min_propellant", pytest.approx(m0 - P1_DRY, rel=1e-9))
     assert res["constraint_violation"] < 1e-6
 
 
-def test_p1_boundary_conditions_and_mass_bookkeeping(p1):
-    res = p1[33]
+def test_p1_boundary_conditions_and_mass_bookkeeping(p1_solutions):
+    res = p1_solutions[33]
     prob = res["prob"]
     ts = {n: prob.get_val(f"traj.ascent.timeseries.{n}")[:, 0]
           for n in ("time", "radius", "longitude", "speed", "flight_path_angle", "mass",
                     "pitch")}
     assert ts["time"][0] == 0.0
-    assert ts["radius"][0] == pytest.approx(ascent.P1_PLANET.radius, abs=1e-6)
+    assert ts["radius"][0] == pytest.approx(P1_RADIUS, abs=1e-6)
     assert ts["speed"][0] == pytest.approx(10.0, abs=1e-9)
     assert ts["flight_path_angle"][0] == pytest.approx(np.deg2rad(89.9), abs=1e-12)
     assert ts["longitude"][0] == 0.0
     # Full throttle: m0 - m_f = mdot t_f exactly.
     assert ts["mass"][0] - ts["mass"][-1] == pytest.approx(1990.0 * ts["time"][-1], rel=1e-9)
-    assert ts["mass"][-1] == pytest.approx(35.0e3, abs=1e-6)
+    assert ts["mass"][-1] == pytest.approx(P1_DRY, abs=1e-6)
     # The first pitch is free in flight: the optimum starts below the 89.9 deg flight path.
     assert np.rad2deg(ts["pitch"][0]) < 89.0
-    assert res["phase_times"]["ascent"] == (0.0, pytest.approx(ts["time"][-1]))
+    times = res["phases"]["ascent"]
+    assert (times["t_start"], times["t_end"]) == (0.0, pytest.approx(ts["time"][-1]))
 
 
-def test_p1_against_the_live_casadi_peer(p1):
+def test_p1_against_the_live_casadi_peer(p1_solutions):
     """The peer solved now (casadi is a test dependency), against the stored figures and us."""
     sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))
     try:
@@ -84,7 +89,8 @@ def test_p1_against_the_live_casadi_peer(p1):
     peer = solve_p1(49, num_intervals=16)
     assert peer["success"]
     assert peer["objective_kg"] == pytest.approx(PEER_OBJECTIVE[16], abs=0.01)
-    assert p1[16]["liftoff_mass"] == pytest.approx(peer["objective_kg"], rel=RTOL_PEER)
+    assert p1_solutions[16]["gross_liftoff_mass"] == pytest.approx(peer["objective_kg"],
+                                                                   rel=RTOL_PEER)
 
 
 @pytest.mark.parametrize("ode", [Ascent2DODE, VerticalRiseODE])
@@ -123,47 +129,57 @@ def test_constant_cd_and_custom_exponential_atmosphere(ode):
             assert np.abs(fwd - ref).max() <= 1e-10 * max(np.abs(ref).max(), 1.0), (comp, key)
 
 
-def test_case_validation_names_the_field():
-    state = {"altitude": 0.0, "speed": 10.0, "flight_path_angle": 1.5}
-    with pytest.raises(ValueError, match="initial_state"):
-        ascent.AscentCase(plan="guidance", initial_state=state)
-    with pytest.raises(ValueError, match="initial_state"):
-        ascent.AscentCase(plan="free_pitch", initial_state={"altitude": 0.0, "speed": 10.0})
-    with pytest.raises(ValueError, match="atmosphere"):
-        ascent.AscentCase(atmosphere="isa")
-    with pytest.raises(ValueError, match="atmosphere_options"):
-        ascent.AscentCase(atmosphere="exponential", atmosphere_options={"rho_ref": 1.2})
-    with pytest.raises(ValueError, match="design_bounds/design_fixed"):
-        ascent.AscentCase(design_fixed={"h_lo"})
-    case = ascent.AscentCase(final_mass=40.0e3)
-    assert case.end_mass == 40.0e3 and ascent.AscentCase().end_mass == 35.0e3
-    assert ascent.AscentCase(plan="free_pitch", initial_state=state).phases == ("ascent",)
+def test_mission_validation_names_the_field():
+    m = p1(segments=8)
+    with pytest.raises(ValidationError, match="initial_state"):
+        revised(m, initial_state={"kind": "in_flight", "altitude_m": 0.0, "speed_m_s": 10.0})
+    with pytest.raises(ValidationError, match=r"initial_state\.speed_m_s"):
+        revised(m, initial_state={"kind": "in_flight", "altitude_m": 0.0, "speed_m_s": 0.0,
+                                  "flight_path_angle_deg": 89.9})
+    with pytest.raises(ValidationError, match="in-flight start has no vertical lift-off"):
+        revised(seed_ssto(), initial_state=m.initial_state.model_dump())
+    with pytest.raises(ValidationError, match=r"environment\.atmosphere\.model"):
+        revised(m, environment={"atmosphere": {"model": "isa"}})
+    with pytest.raises(ValidationError, match=r"environment\.atmosphere\n"):
+        revised(m, environment={"atmosphere": {"model": "exponential",
+                                               "density_ref_kg_m3": 1.2}})
+    with pytest.raises(ValidationError, match=r"plan\.phases\.0\n.*design: \['h_lo'\]"):
+        revised(seed_ssto(), phases={"liftoff": {"design": {"h_lo": {"value": 200.0}}}})
+    # the in-flight start flies the plan's one phase; its final mass is the stage's dry mass
+    assert m.plan.names == ("ascent",) and m.in_flight
+    assert m.vehicle.gross_mass_kg - m.vehicle.stages[0].propellant_mass_kg == P1_DRY
 
 
 def test_design_bounds_and_fixed_reach_the_driver():
-    case = ascent.AscentCase(design_bounds={"pitch_over_duration": (5.0, 30.0),
-                                            "propellant_mass": (3.0e5, 5.0e5)},
-                             design_fixed={"xi", "liftoff_altitude"})
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore")
-        prob, _, _ = ascent.build_problem(case, guess="rough", optimizer="slsqp")
+    mission = revised(seed_ssto(), phases={
+        "pitch_over": {"design": {"pitch_over_duration_s": {"lower": 5.0, "upper": 30.0}}},
+        "bilinear_tangent": {"design": {"xi": {"fixed": True}}},
+        "liftoff": {"design": {"liftoff_altitude_m": {"fixed": True}}}},
+        stages={"ssto": {"propellant_mass_min_kg": 3.0e5, "propellant_mass_max_kg": 5.0e5}})
+    prob, group = quiet(build_problem, mission, optimizer="slsqp")
     assert isinstance(prob.driver, om.ScipyOptimizeDriver)
     dvs = prob.model.get_design_vars()
     assert not any(k.endswith("parameters:xi") for k in dvs)
     assert not any(k.endswith("parameters:liftoff_altitude") for k in dvs)
+    assert "traj.bilinear_tangent.parameters:pitch_final" in dvs  # the free ones stay
     dur = dvs["traj.pitch_over.t_duration"]
     assert (dur["lower"], dur["upper"]) == (5.0, 30.0)
-    mass = prob.model.traj.phases.liftoff.state_options["mass"]
-    assert (mass["lower"], mass["upper"]) == (3.35e5, 5.35e5)
+    load = dvs["ssto:propellant_mass"]
+    assert (load["lower"], load["upper"]) == (3.0e5, 5.0e5)
+    # a fixed parameter holds the mission's (default: seed table 7) value
+    assert prob.get_val("traj.bilinear_tangent.parameter_vals:xi")[0, 0] == -0.01
+    assert prob.get_val("traj.liftoff.parameter_vals:liftoff_altitude")[0, 0] == 212.8
 
 
 def test_recorder_keeps_the_driver_cases(tmp_path):
-    res = _solve(ascent.p1_case(), num_segments=8, simulate=False, recorder=tmp_path)
+    res = quiet(solve, p1(segments=8), verify=False, recorder=tmp_path)
     assert res["success"]
     reader = om.CaseReader(str(tmp_path / "cases.sql"))
     cases = reader.list_cases("driver", out_stream=None)
     assert len(cases) >= res["ipopt_iterations"]
     last = reader.get_case(cases[-1])
-    assert float(last.get_objectives()["liftoff_mass"][0]) == pytest.approx(
-        res["liftoff_mass"], rel=1e-12)
+    objectives = last.get_objectives()
+    assert list(objectives) == ["total_propellant_mass"]
+    assert float(objectives["total_propellant_mass"][0]) == pytest.approx(
+        res["objective"][1], rel=1e-12)
     assert len(last.get_design_vars()) > 0 and len(last.get_constraints()) > 0

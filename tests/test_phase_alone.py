@@ -11,25 +11,22 @@ import numpy as np
 import openmdao.api as om
 import pytest
 
-from launchtraj import ascent
 from launchtraj.constants import EARTH
-from launchtraj.phases import (
-    GUIDANCE_PHASE_BUILDERS,
-    STATES_2D,
-    STATES_VERTICAL,
-    PhaseEstimate,
-    set_phase_guess,
-)
+from launchtraj.mission.presets import seed_ssto
+from launchtraj.phases import STATES_2D, STATES_VERTICAL, PhaseEstimate, set_phase_guess
+from launchtraj.phases.builders import PHASE_BUILDERS
 from launchtraj.shooting import SEED_TABLE7_OPTIMUM, propagate
 from launchtraj.solvers import IpoptDriver
 
-VEHICLE = ascent.SEED_SSTO_VEHICLE
-BUILDERS = GUIDANCE_PHASE_BUILDERS
+MISSION = seed_ssto()
+VEHICLE = MISSION.vehicle.stage("ssto").ode_values()
+"""The seed vehicle's ODE quantities (seed table 4), as the trajectory feeds its phases."""
+KINDS = {p.name: p.kind for p in MISSION.plan.phases}
 SHOOTING_NAMES = {"liftoff": "vertical_liftoff", "pitch_over": "linear_pitch_over",
                   "decay": "exponential_decay", "gravity_turn": "gravity_turn",
                   "bilinear_tangent": "bilinear_tangent"}
 EVENTS = {"liftoff": SEED_TABLE7_OPTIMUM.h_lo, "gravity_turn": 50.0e3}
-# Relative-error scales per state (changes over the ascent), as in ascent.simulate_mismatch.
+# Relative-error scales per state (changes over the ascent), as in trajectory.verify.
 SCALE = {"radius": 200e3, "speed": 7300.0, "flight_path_angle": 0.5 * np.pi, "mass": 438e3,
          "longitude": 0.05}
 
@@ -55,7 +52,7 @@ def _parameters(history, name):
     return {}
 
 
-@pytest.mark.parametrize("name", list(BUILDERS))
+@pytest.mark.parametrize("name", MISSION.plan.names)
 def test_phase_alone_matches_shooting(history, name):
     shoot = history.phase(SHOOTING_NAMES[name])
     t0, t1 = shoot.t_start, shoot.t_end
@@ -65,8 +62,9 @@ def test_phase_alone_matches_shooting(history, name):
     est = PhaseEstimate(t0, t1 - t0, start, end, duration_bounds=(0.2 * (t1 - t0), 5 * (t1 - t0)),
                         parameters=params)
     # the long bilinear-tangent phase (100 s, pitch sweeping 90 deg) gets more segments
-    phase = BUILDERS[name](est, VEHICLE, num_segments=10 if name == "bilinear_tangent" else 5,
-                           order=3)
+    phase = PHASE_BUILDERS[KINDS[name]](est, VEHICLE, order=3,
+                                        num_segments=10 if name == "bilinear_tangent" else 5,
+                                        **MISSION.plan.phase(name).law_options())
     phase.set_time_options(fix_initial=True, fix_duration=name not in EVENTS)
     for state in states:
         phase.set_state_options(state, fix_initial=True)
@@ -86,8 +84,7 @@ def test_phase_alone_matches_shooting(history, name):
     for pname, val in params.items():
         phase.set_parameter_val(pname, val)
     for pname, val in VEHICLE.items():
-        if pname != "dry_mass":
-            phase.set_parameter_val(pname, val)
+        phase.set_parameter_val(pname, val)
     result = prob.run_driver()
     assert result.success, prob.driver.ipopt_message
     for state in states:
