@@ -1,6 +1,6 @@
 """Missions solved end to end (trajectory.solve) and checked against independent references.
 
-- the seed SSTO through the mission model against the older ``launchtraj.ascent`` path on the
+- the seed SSTO through the mission model against the older single-stage layer's figure on the
   same coarse grid (regression);
 - benchmarks P1 and P2 against their CasADi peers (benchmarks/p1_casadi.py, p2_casadi.py: the
   same equations written without launchtraj, LGR/Radau IIA with 3 points on K equal intervals
@@ -112,12 +112,17 @@ def test_converges(solved, name):
     assert res["verification"] is not None
 
 
-def test_seed_ssto_matches_the_older_ascent_path(solved):
-    from launchtraj import ascent
+OLDER_LAYER_SEED_SSTO = {"num_nodes": 116, "propellant_mass": 417_957.4473,
+                         "liftoff_mass": 452_957.4473}
+"""The seed SSTO (guidance plan, Radau order 3, the coarse default grid) solved by the older
+single-stage layer (``ascent.solve(AscentCase(plan="guidance"))``, removed with the mission
+model), measured 2026-12-16 at 7f9b1e9: the figure the redesign must keep."""
 
+
+def test_seed_ssto_keeps_the_older_layer_figures(solved):
     _, new = solved("seed_ssto")
-    old = _quiet(ascent.solve, ascent.AscentCase(plan="guidance"), simulate=False)
-    assert old["converged"] and new["converged"]
+    old = OLDER_LAYER_SEED_SSTO
+    assert new["converged"]
     assert new["num_nodes"] == old["num_nodes"]  # the same coarse grid
     assert new["propellant"]["ssto"]["load"] == pytest.approx(old["propellant_mass"], rel=1e-4)
     assert new["gross_liftoff_mass"] == pytest.approx(old["liftoff_mass"], rel=1e-4)

@@ -15,7 +15,6 @@ import openmdao.api as om
 import pytest
 from partials import PartialsCase, assert_partials, seeded, worst_relative_error
 
-from launchtraj import ascent
 from launchtraj.components.atmosphere.standard import StandardAtmosphereComp
 from launchtraj.components.guidance.linear_pitch_over import LinearPitchOverGuidanceComp
 from launchtraj.components.path.angle_of_attack import AngleOfAttackComp
@@ -29,13 +28,16 @@ from launchtraj.odes.ascent_2d import Ascent2DODE
 from launchtraj.odes.forces import PATH_OUTPUTS
 from launchtraj.odes.vertical_rise import VerticalRiseODE
 from launchtraj.physics import aerodynamics
+from launchtraj.mission.presets import seed_ssto
 from launchtraj.phases import (
-    GUIDANCE_PHASE_BUILDERS,
     STATES_2D,
     STATES_VERTICAL,
     free_control_phase,
     set_phase_guess,
 )
+from launchtraj.phases.builders import PHASE_BUILDERS
+from launchtraj.shooting.flight import guess_flight
+from launchtraj.trajectory.builder import estimates
 
 US76 = Path(__file__).parent / "data" / "us76_geometric_0_86km.csv"
 RNG = np.random.default_rng(20260611)
@@ -247,16 +249,19 @@ def test_vertical_rise_ode_path_outputs():
 
 
 # ------------------------------------------------------------------------------ Dymos phases
-CASE = ascent.AscentCase()
-ESTIMATES = ascent.rough_estimate(CASE)
+MISSION = seed_ssto()
+FLIGHT = guess_flight(MISSION)
+ESTIMATES = estimates(MISSION, FLIGHT)
+VEHICLE = MISSION.vehicle.stages[0].ode_values()
+_NAMES = {"liftoff": "vertical_liftoff", "gravity_turn": "gravity_turn"}
 
 
 def _phase(kind):
     if kind == "free_control":
         est = ESTIMATES["gravity_turn"]
-        return free_control_phase(est, CASE.vehicle, num_segments=3, order=3), est, STATES_2D
+        return free_control_phase(est, VEHICLE, num_segments=3, order=3), est, STATES_2D
     est = ESTIMATES[kind]
-    phase = GUIDANCE_PHASE_BUILDERS[kind](est, CASE.vehicle, num_segments=3, order=3)
+    phase = PHASE_BUILDERS[_NAMES[kind]](est, VEHICLE, num_segments=3, order=3)
     return phase, est, STATES_VERTICAL if kind == "liftoff" else STATES_2D
 
 

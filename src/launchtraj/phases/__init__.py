@@ -2,7 +2,7 @@
 2D phase (pitch, optionally throttle, as dynamic controls; seed section 9)."""
 
 from launchtraj.phases.builders import (
-                                        GUIDANCE_PHASE_BUILDERS,
+                                        PHASE_BUILDERS,
                                         bilinear_tangent_phase,
                                         exponential_decay_phase,
                                         gravity_turn_phase,
@@ -21,7 +21,7 @@ from launchtraj.phases.common import (
 from launchtraj.phases.free_control import PITCH_BOUNDS, free_control_phase
 
 __all__ = [
-                                        "GUIDANCE_PHASE_BUILDERS",
+                                        "PHASE_BUILDERS",
                                         "PITCH_BOUNDS",
                                         "STATES_2D",
                                         "STATES_VERTICAL",

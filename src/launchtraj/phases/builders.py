@@ -5,7 +5,7 @@ scaling from a ``PhaseEstimate`` (itself derived from the vehicle and the target
 with the guidance law's ``t_phase`` / ``t_duration`` targets, vehicle quantities and guidance
 design parameters as static parameters. Every builder takes ``air``: extra ODE options
 (``atmosphere_options``, ``drag_coefficient``; ``odes.forces.declare_force_options``).
-Boundary conditions and linkages are the trajectory's business (``launchtraj.ascent``), so
+Boundary conditions and linkages are the trajectory's business (``trajectory.builder``), so
 each phase can also be solved alone.
 """
 
@@ -170,12 +170,7 @@ def bilinear_tangent_phase(estimate: PhaseEstimate, vehicle: dict, transcription
     return phase
 
 
-GUIDANCE_PHASE_BUILDERS = {"liftoff": vertical_liftoff_phase,
-                           "pitch_over": linear_pitch_over_phase,
-                           "decay": exponential_decay_phase,
-                           "gravity_turn": gravity_turn_phase,
-                           "bilinear_tangent": bilinear_tangent_phase}
-"""Phase name -> builder, in the seed's flight order (section 6.1)."""
+
 
 
 def coast_phase(estimate: PhaseEstimate, vehicle: dict, transcription="radau",

@@ -48,7 +48,7 @@ def free_control_phase(estimate: PhaseEstimate, vehicle: dict, transcription="ra
 
     ``air``: extra ODE options (``atmosphere_options``, ``drag_coefficient``).
     The scaling of states and time comes from ``estimate`` (``phases.common``); the control
-    guess is the caller's (``set_control_val`` or ``launchtraj.initial_guess``).
+    guess is the caller's (``set_control_val`` or ``launchtraj.trajectory.guess``).
     """
     ode_kwargs = {"planet": planet, "atmosphere": atmosphere, "drag_table": drag_table,
                   "guidance": None, **(air or {})}

@@ -122,6 +122,28 @@ def history(result: dict, mission) -> dict:
     return hist
 
 
+def reintegration_history(result: dict, mission) -> dict | None:
+    """The verification's explicit integration of every phase as a plotted history (states
+    only; the vertical rise holds its flight path at 90 deg)."""
+    ver = result["verification"]
+    if ver is None:
+        return None
+    r0 = float(mission.planet.radius)
+    parts = {k: [] for k in ("time", "altitude", "longitude", "speed", "flight_path_angle",
+                             "mass")}
+    for spec in mission.plan.phases:
+        t, y = ver["histories"][spec.name]
+        if spec.kind == "vertical_liftoff":  # (radius, speed, mass)
+            y = np.vstack([y[0], np.zeros_like(t), y[1], np.full_like(t, 0.5 * np.pi), y[2]])
+        parts["time"].append(t)
+        parts["altitude"].append(y[0] - r0)
+        for k, row in (("longitude", 1), ("speed", 2), ("flight_path_angle", 3), ("mass", 4)):
+            parts[k].append(y[row])
+    hist = {k: np.concatenate(v) for k, v in parts.items()}
+    hist["downrange"] = r0 * hist["longitude"]
+    return hist
+
+
 def write(result: dict, mission, out_dir, plot: bool = True) -> dict:
     """Write summary.json (last), report.txt and histories.png into ``out_dir``."""
     out = Path(out_dir)
@@ -131,8 +153,11 @@ def write(result: dict, mission, out_dir, plot: bool = True) -> dict:
     (out / REPORT_NAME).write_text(report_text(s))
     if plot:
         title = mission.name + ("" if s["converged"] else " (NOT CONVERGED)")
-        plots.plot_histories({"collocation": history(result, mission)}, out / PLOT_NAME,
-                             title=title)
+        histories = {"collocation": history(result, mission)}
+        again = reintegration_history(result, mission)
+        if again is not None:
+            histories["re-integration"] = again
+        plots.plot_histories(histories, out / PLOT_NAME, title=title)
         files["plots"] = [PLOT_NAME]
     s["files"] = files
     tmp = out / (SUMMARY_NAME + ".tmp")
