@@ -252,11 +252,6 @@ def test_unreachable_target_is_rejected():
     _assert_message_error(data, "target: unreachable", f"{need / 1e3:.2f} km/s")
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "not rejected: a 36 000 km circular orbit needs 10.29 + 1.2 = 11.49 km/s of ideal delta-v "
-    "and the free-load seed SSTO has 11.71 km/s at the load whose weight equals the lift-off "
-    "thrust (thrust-to-weight 1, which cannot fly); rejecting it needs a lift-off "
-    "thrust-to-weight margin or a larger loss allowance in mission.checks.reachable"))
 def test_seed_ssto_direct_to_36000_km_is_rejected():
     _assert_message_error(_ssto(target={"kind": "circular", "altitude_m": 36.0e6}),
                           "target: unreachable")
