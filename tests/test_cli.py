@@ -127,7 +127,7 @@ def test_check_warns_and_exits_0(tmp_path, capsys):
     """A plan whose automatic guess fails is legal: exit 0, the warning printed with what a user
     can change."""
     path = _variant(tmp_path, EXAMPLE, "short", ("propellant_mass_kg = 438400.0",
-                                                 "propellant_mass_kg = 100000.0"))
+                                                 "propellant_mass_kg = 50000.0"))
     assert main(["check", str(path)]) == 0
     cap = capsys.readouterr()
     assert cap.out.startswith(f"OK: {path}")

@@ -420,9 +420,9 @@ def test_check_is_the_list_of_errors(tmp_path):
 
 
 def test_warning_when_the_guess_propagation_fails():
-    """Legal but likely to fail: 100 t of propellant burn out before the gravity turn's 50 km;
-    the warning names the failure and what a user can change."""
-    stage = dict(presets.SEED_STAGE, propellant_mass_kg=100.0e3)
+    """Legal but likely to fail: 50 t of propellant burn out after 25 s, far below the gravity
+    turn's 50 km; the warning names the failure and what a user can change."""
+    stage = dict(presets.SEED_STAGE, propellant_mass_kg=50.0e3)
     (w,) = warnings(presets.seed_ssto(vehicle={"stages": [stage]}))
     assert "the automatic initial guess" in w
     assert "phase 'gravity_turn': end event 'altitude' not reached" in w
@@ -436,3 +436,22 @@ def test_mission_file_model_is_the_loaders():
     """MissionFile validates the same data as the loader (solver and output defaults)."""
     mf = MissionFile(mission=presets.seed_ssto())
     assert mf.solver.method == "collocation" and mf.output.directory == "out"
+
+
+def test_perigee_apogee_target_speed_is_vis_viva_at_perigee():
+    """A 200 x 400 km target from a file: insertion at the perigee, horizontal, at the
+    vis-viva speed relative to the rotating planet (what single shooting aims for too)."""
+    from launchtraj.shooting.solve import setup
+
+    text = (SEED / "ssto_seed_shooting.toml").read_text().replace(
+        'kind = "circular"\naltitude_m = 200000.0',
+        'kind = "perigee_apogee"\nperigee_altitude_m = 200000.0\napogee_altitude_m = 400000.0')
+    mf = loads(text, source="pa.toml")
+    rp, ra = EARTH.radius + 200e3, EARTH.radius + 400e3
+    v_inertial = math.sqrt(2.0 * EARTH.mu * ra / (rp * (rp + ra)))  # h = rp vp = ra va
+    expected = v_inertial - EARTH.rotation_rate * rp
+    ins = mf.mission.target.insertion(mf.mission.planet)
+    assert (ins["radius"], ins["flight_path_angle"]) == (rp, 0.0)
+    assert ins["speed"] == pytest.approx(expected, rel=1e-13)
+    target = setup(mf.mission, mf.solver).kwargs["target"]
+    assert (target.radius, target.speed) == (rp, ins["speed"])
