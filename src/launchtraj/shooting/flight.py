@@ -204,7 +204,6 @@ def propagate_mission(mission, rtol: float = 1e-8, lpo: float | None = None,
     [rad] replaces the pitch-over angle; ``stop_after`` ends after that phase index."""
     pl = mission.planet
     r0 = pl.radius
-    v = mission.vehicle
     vals = values or vehicle_values(mission)
     sv = vals["stages"]
     left = {name: sv[name]["propellant_mass"] for name in sv}

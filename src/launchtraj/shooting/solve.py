@@ -20,10 +20,8 @@ report.txt and histories.png.
 
 from __future__ import annotations
 
-import json
 import math
 from dataclasses import dataclass
-from pathlib import Path
 
 import numpy as np
 
@@ -330,22 +328,10 @@ def summary(out: dict, mission) -> dict:
 
 def write(out: dict, mission, out_dir, plot: bool = True) -> dict:
     """Write summary.json (last), report.txt and histories.png into ``out_dir``."""
-    from launchtraj import plots
-    from launchtraj.trajectory.report import PLOT_NAME, REPORT_NAME, SUMMARY_NAME, report_text
+    from launchtraj.trajectory.report import write_files
 
-    out_dir = Path(out_dir)
-    out_dir.mkdir(parents=True, exist_ok=True)
     s = summary(out, mission)
-    files = {"summary": SUMMARY_NAME, "report": REPORT_NAME, "plots": []}
-    (out_dir / REPORT_NAME).write_text(report_text(s))
-    if plot:
-        title = mission.name + " (single shooting" + ("" if s["converged"] else
-                                                      ", NOT CONVERGED") + ")"
-        plots.plot_histories({"single shooting": _series(out, mission)}, out_dir / PLOT_NAME,
-                             title=title)
-        files["plots"] = [PLOT_NAME]
-    s["files"] = files
-    tmp = out_dir / (SUMMARY_NAME + ".tmp")
-    tmp.write_text(json.dumps(s, indent=2))
-    tmp.replace(out_dir / SUMMARY_NAME)
-    return s
+    title = mission.name + " (single shooting" + ("" if s["converged"] else
+                                                  ", NOT CONVERGED") + ")"
+    histories = {"single shooting": _series(out, mission)} if plot else None
+    return write_files(s, histories, title, out_dir)

@@ -144,19 +144,14 @@ def reintegration_history(result: dict, mission) -> dict | None:
     return hist
 
 
-def write(result: dict, mission, out_dir, plot: bool = True) -> dict:
-    """Write summary.json (last), report.txt and histories.png into ``out_dir``."""
+def write_files(s: dict, histories: dict | None, title: str, out_dir) -> dict:
+    """Write report.txt, histories.png (when ``histories`` is given) and summary.json (last,
+    atomically: a summary on disk always belongs to a finished run) into ``out_dir``."""
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
-    s = summary(result, mission)
     files = {"summary": SUMMARY_NAME, "report": REPORT_NAME, "plots": []}
     (out / REPORT_NAME).write_text(report_text(s))
-    if plot:
-        title = mission.name + ("" if s["converged"] else " (NOT CONVERGED)")
-        histories = {"collocation": history(result, mission)}
-        again = reintegration_history(result, mission)
-        if again is not None:
-            histories["re-integration"] = again
+    if histories:
         plots.plot_histories(histories, out / PLOT_NAME, title=title)
         files["plots"] = [PLOT_NAME]
     s["files"] = files
@@ -164,3 +159,17 @@ def write(result: dict, mission, out_dir, plot: bool = True) -> dict:
     tmp.write_text(json.dumps(s, indent=2))
     tmp.replace(out / SUMMARY_NAME)
     return s
+
+
+def write(result: dict, mission, out_dir, plot: bool = True) -> dict:
+    """Write a collocation run's summary.json, report.txt and histories.png (collocation and
+    its re-integration) into ``out_dir``."""
+    s = summary(result, mission)
+    histories = None
+    if plot:
+        histories = {"collocation": history(result, mission)}
+        again = reintegration_history(result, mission)
+        if again is not None:
+            histories["re-integration"] = again
+    title = mission.name + ("" if s["converged"] else " (NOT CONVERGED)")
+    return write_files(s, histories, title, out_dir)
