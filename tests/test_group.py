@@ -42,8 +42,8 @@ UNITS = {**VEHICLE_PARAMETERS, "dry_mass": "kg"}
 """The promoted stage inputs fed from upstream (the propellant load stays the group's design
 variable) and their units."""
 OUTPUTS = ("gross_liftoff_mass", "total_propellant_mass", "delivered_payload_mass",
-           "liftoff_mass_error", "final_altitude", "final_speed_out",
-           "final_flight_path_angle_out", "max_dynamic_pressure")
+           "liftoff_mass_error", "final_altitude", "final_speed",
+           "final_flight_path_angle", "max_dynamic_pressure")
 """Outputs of the group whose totals are checked (plus each stage's used and margin)."""
 
 # Central differences with a relative step h = 1e-6, compared in scaled sensitivities J |x|
@@ -123,7 +123,7 @@ def test_embedded_group_solves_the_seed_case(solved):
     assert _val(prob, "ascent.total_propellant_mass") == load
     assert _val(prob, "ascent.final_altitude") == pytest.approx(200.0e3, abs=1e-3)
     target = SEED.target.insertion(SEED.planet)
-    assert _val(prob, "ascent.final_speed_out") == pytest.approx(target["speed"], abs=1e-5)
+    assert _val(prob, "ascent.final_speed") == pytest.approx(target["speed"], abs=1e-5)
     assert abs(_val(prob, "ascent.ssto:propellant_margin")) < 1e-6
     assert abs(_val(prob, "ascent.liftoff_mass_error")) < 1e-6
     # KS upper bound of the nodal maximum, by at most ln(N) / rho * q_ref.
@@ -336,7 +336,7 @@ def test_output_totals_are_the_mass_budget_and_zero_through_the_final_state(tota
         assert d("gross_liftoff_mass", "vehicle.payload_mass") == pytest.approx(1.0, abs=1e-12)
         assert d("delivered_payload_mass", "vehicle.payload_mass") == pytest.approx(
             1.0, abs=1e-12)
-        for of in ("final_altitude", "final_speed_out", "final_flight_path_angle_out",
+        for of in ("final_altitude", "final_speed", "final_flight_path_angle",
                    "max_dynamic_pressure", *(f"{s}:propellant_used" for s in stages)):
             for w in wrt:
                 assert d(of, w) == 0.0, (of, w)
@@ -367,17 +367,17 @@ def test_figures_comp_partials_and_ks_value():
     prob.model.connect("ivc.q0", "q:a")
     prob.model.connect("ivc.q1", "q:b")
     prob.setup(force_alloc_complex=True)
-    prob.set_val("final_radius", 6.58e6)
-    prob.set_val("final_speed", 7.3e3)
-    prob.set_val("final_flight_path_angle", 1e-3)
+    prob.set_val("radius_end", 6.58e6)
+    prob.set_val("speed_end", 7.3e3)
+    prob.set_val("flight_path_angle_end", 1e-3)
     prob.run_model()
     q = np.concatenate([prob.get_val("ivc.q0"), prob.get_val("ivc.q1")])
     ks = _val(prob, "max_dynamic_pressure")
     assert ks == pytest.approx(1e4 * np.log(np.sum(np.exp(50.0 * q / 1e4))) / 50.0, rel=1e-12)
     assert q.max() <= ks <= q.max() + np.log(q.size) / 50.0 * 1e4
     assert _val(prob, "final_altitude") == pytest.approx(6.58e6 - 6378.135e3, rel=1e-15)
-    assert _val(prob, "final_speed_out") == 7.3e3
-    assert _val(prob, "final_flight_path_angle_out") == 1e-3
+    assert _val(prob, "final_speed") == 7.3e3
+    assert _val(prob, "final_flight_path_angle") == 1e-3
     data = prob.check_partials(method="cs", out_stream=None)
     for key, d in data[comp.pathname].items():
         np.testing.assert_allclose(d["J_fwd"], d["J_fd"], rtol=1e-12, atol=1e-14, err_msg=key)

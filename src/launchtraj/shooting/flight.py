@@ -46,10 +46,6 @@ FREE_CONTROL_TURN_ALTITUDE = 50.0e3
 SEPARATION_FLIGHT_PATH_ANGLE = 30.0
 """Flight-path angle [deg] at the first stage separation that the guess aims for (about what
 two-stage launchers fly: 25-35 deg at first-stage burnout)."""
-LAW_SHARE_OF_BURN = 0.4
-"""A pitch-over or decay whose duration the mission leaves to the default lasts at most this
-share of what the stage has left to burn: the seed's 25 s and 20 s outlast a first stage
-that burns out in 36 s, and the gravity turn after them would get no time at all."""
 UPPER_STAGE_FINAL_PITCH = -10.0
 """Final pitch [deg] of the bilinear tangent law a free-control upper-stage phase is guessed
 with (the seed's -36.4 deg suits its single stage, which burns from the ground; an upper stage
@@ -335,9 +331,6 @@ def _laws(mission, spec, flown, t, y, t_burnout, t_stop, events, last_pitch, lpo
     if kind in ("linear_pitch_over", "exponential_decay"):
         key = "pitch_over_duration_s" if kind == "linear_pitch_over" else "decay_duration_s"
         dt = _design(spec, key)
-        given = spec.design.get(key) is not None and spec.design[key].value is not None
-        if not given:  # the seed's durations, unless the stage burns out first
-            dt = min(dt, LAW_SHARE_OF_BURN * (t_burnout - t))
         dth = lpo or _shared_lpo(mission)
         flown.params.update({"delta_theta_lpo": dth, "duration": dt})
         yield PitchLaw(kind, t, dt, {"delta_theta_lpo": dth}, spec.law_options()), \

@@ -96,7 +96,7 @@ class MissionTrajectoryGroup(om.Group):
         last = names[-1]
         end = timeseries_length(traj, last) - 1
         for src in ("radius", "speed", "flight_path_angle"):
-            self.connect(f"traj.{last}.timeseries.{src}", f"figures.final_{src}",
+            self.connect(f"traj.{last}.timeseries.{src}", f"figures.{src}_end",
                          src_indices=[end], flat_src_indices=True)
         for p in names:
             self.connect(f"traj.{p}.timeseries.dynamic_pressure", f"figures.q:{p}")
