@@ -330,7 +330,9 @@ def _laws(mission, spec, flown, t, y, t_burnout, t_stop, events, last_pitch, lpo
         return
     if kind in ("linear_pitch_over", "exponential_decay"):
         key = "pitch_over_duration_s" if kind == "linear_pitch_over" else "decay_duration_s"
-        dt = _design(spec, key)
+        # a law the stage's burnout cuts short is flown as the law of that shorter duration:
+        # the collocation phase, whose duration it sets, then flies the same law
+        dt = min(_design(spec, key), t_burnout - t)
         dth = lpo or _shared_lpo(mission)
         flown.params.update({"delta_theta_lpo": dth, "duration": dt})
         yield PitchLaw(kind, t, dt, {"delta_theta_lpo": dth}, spec.law_options()), \
