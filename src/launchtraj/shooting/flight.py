@@ -332,7 +332,7 @@ def _laws(mission, spec, flown, t, y, t_burnout, t_stop, events, last_pitch, lpo
         key = "pitch_over_duration_s" if kind == "linear_pitch_over" else "decay_duration_s"
         # a law the stage's burnout cuts short is flown as the law of that shorter duration:
         # the collocation phase, whose duration it sets, then flies the same law
-        dt = min(_design(spec, key), t_burnout - t)
+        dt = max(min(_design(spec, key), t_burnout - t), 1e-3)  # burnt out: an instant
         dth = lpo or _shared_lpo(mission)
         flown.params.update({"delta_theta_lpo": dth, "duration": dt})
         yield PitchLaw(kind, t, dt, {"delta_theta_lpo": dth}, spec.law_options()), \
