@@ -25,6 +25,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from launchtraj import __version__
 from launchtraj.constants import G0
 from launchtraj.mission.design import LAW_PARAMETERS, resolved
 from launchtraj.shooting.optimize import FinalConditions, optimize
@@ -316,7 +317,7 @@ def summary(out: dict, mission) -> dict:
         "guess": "the mission's starting values (plan.phases[].design over the declaration, "
                  "the stage's propellant_mass_kg)",
         "derivatives": None,
-        "method": "shooting", "optimizer": "cobyla",
+        "method": "shooting", "optimizer": "cobyla", "launchtraj_version": __version__,
         "final_condition_tolerances": tol,
         "constraint_violation_note": "largest final-condition violation in units of its "
                                      "tolerance (COBYLA accepts 1e-3)",

@@ -14,7 +14,7 @@ from pathlib import Path
 
 import numpy as np
 
-from launchtraj import plots
+from launchtraj import __version__, plots
 
 SUMMARY_NAME, REPORT_NAME, PLOT_NAME, CASES_NAME = ("summary.json", "report.txt",
                                                     "histories.png", "cases.sql")
@@ -59,6 +59,8 @@ def summary(result: dict, mission) -> dict:
     ver = result["verification"]
     return _clean({
         "mission": mission.name, "converged": result["converged"],
+        "method": "collocation", "optimizer": result["optimizer"],
+        "launchtraj_version": __version__,
         "status": result["ipopt_status"], "message": result["ipopt_message"],
         "iterations": result["ipopt_iterations"], "wall_time_s": result["wall_time"],
         "objective": {"name": result["objective"][0], "value": result["objective"][1]},

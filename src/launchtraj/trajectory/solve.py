@@ -145,6 +145,7 @@ def solve(mission, transcription="radau", order: int = 3, segments_factor: float
     name, _ = OBJECTIVES[mission.objective]
     out = {
         "mission": mission.name, "objective": (mission.objective, _val(prob, name)),
+        "optimizer": optimizer,
         "success": success,
         "converged": success and within and violation <= settings.CONVERGED_CONSTRAINT_VIOLATION,
         "ipopt_status": getattr(drv, "ipopt_status", None),
