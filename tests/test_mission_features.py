@@ -70,13 +70,6 @@ MISSIONS = {
 }
 CONVERGING = ("seed_tsto", "q_alpha_limit", "impulsive")
 
-XFAIL_AXIAL = pytest.mark.xfail(strict=True, reason=(
-    "infeasible with full-throttle guidance laws: the upper stage burns to margin 0 (the group "
-    "fixes the margin of a free load to 0 under a mass objective), so at the orbit it weighs "
-    "payload + dry = 14 t under its 980.7 kN vacuum thrust: 7.143 g at the last node whatever "
-    "the trajectory (unlimited max 7.142856 g). Measured: IPOPT Maximum_Iterations_Exceeded "
-    "(500), constraint violation 0.42857 = (7.1429 - 5) / 5, nodal max still 7.14285 g. Any "
-    "limit below 7.1429 g is infeasible and any above it inactive, so no other limit tests it"))
 XFAIL_DIRECT_400 = pytest.mark.xfail(strict=True, reason=(
     "seed_tsto to 400 km circular does not converge: Maximum_Iterations_Exceeded (500), "
     "constraint violation 0.189 at the coarse grid (GLOW 254 656 kg when stopped), 0.0089 at "
@@ -205,8 +198,10 @@ def test_axial_acceleration_is_thrust_less_drag_over_mass(solved):
     assert res["max_axial_acceleration"] / G0 > AXIAL_LIMIT_G  # ~7.14 g: the limit is active
 
 
-@XFAIL_AXIAL
 def test_axial_acceleration_limit(solved):
+    """With full-throttle laws the upper stage ends at T_vac / m_f: 980.7 kN on 14 t is
+    7.14 g, so a 5 g limit is met only by arriving heavier, i.e. with propellant left:
+    m_f >= T_vac / (5 g0) = 20.0 t, 6 t above payload + dry (the margin is then >= 0)."""
     mission, limited = solved("axial_limit")
     free_mission, free = solved("seed_tsto")
     assert limited["converged"], (limited["ipopt_message"], limited["constraint_violation"])
@@ -215,6 +210,12 @@ def test_axial_acceleration_limit(solved):
         a = _series(limited["prob"], p, "axial_acceleration")
         assert np.max(a) <= AXIAL_LIMIT_G * G0 * (1.0 + 1e-6), p
     assert limited["gross_liftoff_mass"] > free["gross_liftoff_mass"]
+    stage = mission.vehicle.stage("second").engine
+    m_f = _series(limited["prob"], mission.plan.names[-1], "mass")[-1]
+    # at the limit at the last node: thrust in vacuum over the final mass (drag ~ 0 at 200 km)
+    assert m_f == pytest.approx(stage.thrust_vacuum_n / (AXIAL_LIMIT_G * G0), rel=1e-3)
+    left = limited["propellant"]["second"]["margin"]
+    assert left == pytest.approx(m_f - 10.0e3 - 4.0e3, rel=1e-6)
     _check_solved_mission(mission, limited)
 
 

@@ -17,7 +17,8 @@ Outputs: ``gross_liftoff_mass``, ``total_propellant_mass``, ``delivered_payload_
 Inside, the group declares the trajectory's constraints (collocation defects, linkages, ends,
 target, path limits) and the mass budget's: lift-off mass = the sum of the inputs, mass
 continuity with every drop, propellant margin = 0 at burnout (and for every free load when
-the objective is a mass: a free load left unburned is never optimal) or >= 0.
+the objective is a mass: a free load left unburned is not optimal, unless an axial
+acceleration limit makes it so, when the margin is only >= 0) or >= 0.
 
 ``design_variables=True`` also makes the mission's free vehicle quantities design variables
 (free propellant loads within their bounds; the payload for 'max_payload') and adds the
@@ -109,11 +110,16 @@ class MissionTrajectoryGroup(om.Group):
         self.add_constraint("liftoff_mass_error", equals=0.0, ref=1.0e3)
         for d in m.drops():
             self.add_constraint(f"drop_error:{d.after}", equals=0.0, ref=1.0e3)
+        # a free load under a mass objective is burned out at the optimum, unless a path
+        # limit (the axial acceleration at the end of a full-throttle burn) makes carrying
+        # some propellant cheaper: then the margin is only bounded
         objective_is_mass = m.objective in ("min_propellant", "min_gross_mass")
+        limited = m.path_constraints.max_axial_acceleration_g is not None
         for s in burns:
             stage = m.vehicle.stage(s)
             last = m.plan.phases_of(s)[-1]
-            if last.end == "burnout" or (objective_is_mass and stage.propellant_mass_free):
+            burned_out = objective_is_mass and stage.propellant_mass_free and not limited
+            if last.end == "burnout" or burned_out:
                 self.add_constraint(f"{s}:propellant_margin", equals=0.0, ref=1.0e3)
             else:
                 self.add_constraint(f"{s}:propellant_margin", lower=0.0, ref=1.0e3)
