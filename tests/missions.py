@@ -48,3 +48,27 @@ def quiet(fun, *args, **kwargs):
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         return fun(*args, **kwargs)
+
+
+def solve_cache(missions: dict):
+    """A getter ``get(name, segments_factor=1) -> (mission, solve result)`` over
+    ``missions`` ({name: function returning the mission}), each solved once on first use."""
+    from launchtraj.trajectory.solve import solve
+
+    cache = {}
+
+    def get(name, segments_factor=1):
+        key = (name, segments_factor)
+        if key not in cache:
+            mission = missions[name]()
+            cache[key] = mission, quiet(solve, mission, segments_factor=segments_factor)
+        return cache[key]
+
+    return get
+
+
+def series(prob, phase: str, name: str):
+    """A phase's timeseries as a flat array."""
+    import numpy as np
+
+    return np.ravel(prob.get_val(f"traj.{phase}.timeseries.{name}"))

@@ -16,17 +16,16 @@ Each mission is solved once per test process (module-scoped cache).
 """
 
 import math
-import warnings
 
 import numpy as np
 import pytest
+from missions import quiet, series, solve_cache
 from scipy.interpolate import PchipInterpolator
 
 from launchtraj.constants import G0
 from launchtraj.mission.presets import SEED_TSTO_STAGES, guidance_phases, seed_tsto
 from launchtraj.physics import path_quantities
 from launchtraj.physics.aero_tables import DEFAULT_DRAG_TABLE_PATH
-from launchtraj.trajectory.solve import solve
 
 PARTIALS_CASES = []  # no components here
 
@@ -84,28 +83,14 @@ XFAIL_FAIRING_Q = pytest.mark.xfail(strict=True, reason=(
     "segments_factor 2; with two bilinear-tangent phases instead 0.0413"))
 
 
-def _quiet(fun, *args, **kwargs):
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore")
-        return fun(*args, **kwargs)
+_quiet = quiet
+_series = series
 
 
 @pytest.fixture(scope="module")
 def solved():
-    """name -> (mission, result of solve), each solved on first use."""
-    cache = {}
-
-    def get(name):
-        if name not in cache:
-            mission = MISSIONS[name]()
-            cache[name] = mission, _quiet(solve, mission)
-        return cache[name]
-
-    return get
-
-
-def _series(prob, phase, name):
-    return np.ravel(prob.get_val(f"traj.{phase}.timeseries.{name}"))
+    """name[, segments_factor] -> (mission, result of solve), each solved on first use."""
+    return solve_cache(MISSIONS)
 
 
 def _ode(prob, phase, path):

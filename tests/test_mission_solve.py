@@ -18,14 +18,13 @@ Each mission is solved once per test process (module-scoped cache).
 import importlib.util
 import math
 import sys
-import warnings
 from pathlib import Path
 
 import numpy as np
 import pytest
+from missions import quiet, series, solve_cache
 
 from launchtraj.mission.presets import guidance_phases, p1, p2, seed_ssto, seed_tsto
-from launchtraj.trajectory.solve import solve
 
 PARTIALS_CASES = []  # no components here (MassBudgetComp: tests/test_mass_budget.py)
 
@@ -59,29 +58,14 @@ MISSIONS = {
 WITH_DROPS = ("seed_tsto", "p2", "tsto_q_limit", "tsto_coast")
 
 
-def _quiet(fun, *args, **kwargs):
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore")
-        return fun(*args, **kwargs)
+_quiet = quiet
+_series = series
 
 
 @pytest.fixture(scope="module")
 def solved():
-    """name -> (mission, result of solve), each solved on first use."""
-    cache = {}
-
-    def get(name, segments_factor=1):
-        key = (name, segments_factor)
-        if key not in cache:
-            mission = MISSIONS[name]()
-            cache[key] = mission, _quiet(solve, mission, segments_factor=segments_factor)
-        return cache[key]
-
-    return get
-
-
-def _series(prob, phase, name):
-    return np.ravel(prob.get_val(f"traj.{phase}.timeseries.{name}"))
+    """name[, segments_factor] -> (mission, result of solve), each solved on first use."""
+    return solve_cache(MISSIONS)
 
 
 def _load_peer(name):
