@@ -6,6 +6,7 @@ import copy
 import math
 
 import pytest
+from pathlib import Path
 from pydantic import ValidationError
 
 from launchtraj.mission import Drop, Mission
@@ -292,3 +293,29 @@ def test_mission_is_frozen():
     q = seed_tsto(path_constraints={"max_dynamic_pressure_pa": 60.0e3})
     assert q.path_constraints.max_dynamic_pressure_pa == 60.0e3
     assert m.path_constraints.max_dynamic_pressure_pa is None
+
+
+def test_a_branch_is_rejected_when_flown_with_a_clear_message(tmp_path):
+    """A valid mission with a recovery branch: `check` warns, `solve` refuses it as input
+    (exit 2, nothing written), the builder raises NotImplementedError naming plan.branches."""
+    from launchtraj.cli import main
+    from launchtraj.mission.checks import warnings as mission_warnings
+    from launchtraj.trajectory.builder import build_trajectory
+
+    text = (Path(__file__).resolve().parents[1] / "examples" / "tsto_2d" /
+            "tsto_2d.toml").read_text()
+    text += ('\n[[plan.branches]]\nname = "recovery"\nafter = "gravity_turn"\n'
+             'stage = "first"\n\n[[plan.branches.phases]]\nname = "return_coast"\n'
+             'kind = "coast"\nend = "duration"\nduration_s = 60.0\n')
+    path = tmp_path / "with_branch.toml"
+    path.write_text(text)
+    from launchtraj.mission.files import load
+
+    mission = load(path).mission
+    assert mission.plan.branches[0].after == "gravity_turn"
+    assert any("plan.branches" in w for w in mission_warnings(mission))
+    with pytest.raises(NotImplementedError, match="plan.branches"):
+        build_trajectory(mission, None)
+    out = tmp_path / "out"
+    assert main(["solve", str(path), "--out", str(out), "--quiet"]) == 2
+    assert not (out / "summary.json").exists()

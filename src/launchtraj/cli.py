@@ -138,6 +138,10 @@ def cmd_solve(args) -> int:
             summary = _solve_shooting(mf, out, plot, args.quiet)
         else:
             summary = _solve_collocation(mf, out, record, plot, args.quiet)
+    except NotImplementedError as exc:  # a valid mission the solver cannot fly yet
+        _clear_outputs(out)
+        print(f"{args.config}: {exc}; nothing written", file=sys.stderr)
+        return EXIT_BAD_INPUT
     except Exception:  # noqa: BLE001 - reported, with the traceback, as an internal error
         traceback.print_exc()
         _clear_outputs(out)

@@ -202,6 +202,10 @@ def warnings(m) -> list[str]:
     from launchtraj.shooting.flight import guess_flight
 
     out = []
+    if m.plan.branches:
+        out.append(f"plan.branches: {[b.name for b in m.plan.branches]} are represented but "
+                   "not flown yet (stage recovery is a later step): `launchtraj solve` "
+                   "rejects the mission; remove them to fly the ascent")
     flight = guess_flight(m)
     if flight.failure:
         out.append(
