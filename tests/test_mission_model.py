@@ -4,9 +4,9 @@ computations (rocket equation, vis-viva with the climb to the orbit)."""
 
 import copy
 import math
+from pathlib import Path
 
 import pytest
-from pathlib import Path
 from pydantic import ValidationError
 
 from launchtraj.mission import Drop, Mission
