@@ -9,8 +9,11 @@
   fairing phase, the 1500 kg drop, the lift-off mass accounting;
 - every solved mission: the kernel re-integration of each phase and the orbit by vis-viva.
 
-Missions that do not converge are marked xfail(strict=True) with the figures measured when
-this file was written (coarse default grids, Radau order 3, IPOPT's 500 iterations).
+All converge from the automatic guess on the coarse default grids (Radau order 3). The direct
+400 km target and both fairing missions stopped at 500 iterations until the phases the guess
+flies for no time (here the gravity turn: the first stage burns out in the decay) were scaled
+from their stage's whole burn (``trajectory.builder.estimates``); measured after that:
+220 489.7 kg in 46 iterations, 193 967.8 kg in 62, 193 314.6 kg in 88.
 
 Each mission is solved once per test process (module-scoped cache).
 """
@@ -69,18 +72,6 @@ MISSIONS = {
 }
 CONVERGING = ("seed_tsto", "q_alpha_limit", "impulsive")
 
-XFAIL_DIRECT_400 = pytest.mark.xfail(strict=True, reason=(
-    "seed_tsto to 400 km circular does not converge: Maximum_Iterations_Exceeded (500), "
-    "constraint violation 0.189 at the coarse grid (GLOW 254 656 kg when stopped), 0.0089 at "
-    "segments_factor 2 (220 462 kg)"))
-XFAIL_FAIRING_ALT = pytest.mark.xfail(strict=True, reason=(
-    "fairing jettison at 110 km (two free-control upper-stage phases) does not converge: "
-    "Maximum_Iterations_Exceeded (500), violation 0.562 at the coarse grid, 0.031 at "
-    "segments_factor 2; with two bilinear-tangent phases instead 1.317"))
-XFAIL_FAIRING_Q = pytest.mark.xfail(strict=True, reason=(
-    "fairing jettison at q = 100 Pa (two free-control upper-stage phases) does not converge: "
-    "Maximum_Iterations_Exceeded (500), violation 0.0759 at the coarse grid, 4.7e-4 at "
-    "segments_factor 2; with two bilinear-tangent phases instead 0.0413"))
 
 
 _quiet = quiet
@@ -279,7 +270,6 @@ def test_impulsive_circularization(solved):
           f"second-stage ascent {ascent:.3f} kg, GLOW {res['gross_liftoff_mass']:.3f} kg")
 
 
-@XFAIL_DIRECT_400
 def test_direct_400_km_circular(solved):
     """The reference of the impulsive insertion: the same vehicle directly into 400 km."""
     mission, direct = solved("direct_400")
@@ -311,13 +301,11 @@ def _check_fairing(mission, res, quantity, value):
     _check_solved_mission(mission, res)
 
 
-@XFAIL_FAIRING_ALT
 def test_fairing_jettison_at_an_altitude(solved):
     mission, res = solved("fairing_altitude")
     _check_fairing(mission, res, "altitude", 110.0e3)
 
 
-@XFAIL_FAIRING_Q
 def test_fairing_jettison_at_a_dynamic_pressure(solved):
     mission, res = solved("fairing_dynamic_pressure")
     _check_fairing(mission, res, "dynamic_pressure", 100.0)

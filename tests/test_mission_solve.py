@@ -31,12 +31,14 @@ PARTIALS_CASES = []  # no components here (MassBudgetComp: tests/test_mass_budge
 BENCHMARKS = Path(__file__).resolve().parents[1] / "benchmarks"
 PEER_GRID = 16
 """K: the CasADi peers' intervals per phase = the library's segments per phase (order 3)."""
-Q_LIMIT = 90.0e3
+Q_LIMIT = 100.0e3
 """Dynamic-pressure limit [Pa] of the path-constraint check, active: the unlimited seed_tsto
-peaks at 113 kPa. Measured 2026-12-16 from the automatic guess: 90 kPa converges (52 IPOPT
-iterations, 217.1 t); 100 kPa and 70 kPa stop at 500 iterations (246.7 t and 270.9 t,
-feasible to 2.5e-9 but not optimal): with full-throttle guidance laws only the pitch program
-can lower q, and IPOPT wanders in that thin feasible set (docs/phases.md, limits)."""
+peaks at 113 kPa. Measured 2026-12-16 from the automatic guess (after the scaling of phases
+the guess flies for no time from their stage's burn): 100 kPa converges (62 IPOPT iterations,
+198.8 t) and 80 kPa (49, 294.0 t); 90 kPa and 70 kPa stop at 500 iterations, feasible but not
+optimal (282.3 t, 324.8 t): with full-throttle guidance laws only the pitch program can lower
+q, and IPOPT wanders between basins of that thin feasible set (docs/phases.md, path
+limits)."""
 
 
 def _coast_mission():

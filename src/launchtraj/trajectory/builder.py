@@ -30,6 +30,9 @@ from launchtraj.phases.free_control import free_control_phase
 AERO_PARAMETERS = ("reference_area", "drag_coefficient_scale")
 """Vehicle quantities a coast still uses (drag)."""
 
+DEGENERATE_GUESS_S = 1.0
+"""A phase the guess flies for less than this [s] is scaled from its stage's whole burn."""
+
 LAW_END_PARAMETERS = {"linear_pitch_over": "pitch_over_duration_s",
                       "exponential_decay": "decay_duration_s"}
 
@@ -58,6 +61,13 @@ def estimates(mission, flight) -> dict[str, PhaseEstimate]:
                   max(4.0 * d, d + 100.0))
         if spec.kind == "vertical_liftoff":
             bounds = (0.5, max(60.0, 4.0 * d))
+        if t1 - t0 < DEGENERATE_GUESS_S and spec.stage is not None and \
+                spec.kind != "vertical_liftoff":
+            # flown for no time (its stage burned out before it): its own ends say nothing
+            # of the changes it will see; scale it from its stage's whole guessed burn
+            burn = [flight.phases[p.name] for p in mission.plan.phases_of(spec.stage)]
+            y0 = burn[0].state(burn[0].t_start)[:, 0]
+            y1 = burn[-1].state(burn[-1].t_end)[:, 0]
         out[spec.name] = PhaseEstimate(t0, d, dict(zip(STATES_2D, y0)),
                                        dict(zip(STATES_2D, y1)), duration_bounds=bounds)
     return out
