@@ -6,8 +6,6 @@ one mission among others.
 
 from __future__ import annotations
 
-import math
-
 from launchtraj.mission.mission import Mission
 from launchtraj.mission.plan import PhaseSpec
 
@@ -152,5 +150,3 @@ def p2(segments: int = 16) -> Mission:
         "environment": P1_ENVIRONMENT, "plan": {"phases": phases},
         "objective": "min_gross_mass"})
 
-
-_ = math  # noqa: F401  (kept for presets that convert angles)

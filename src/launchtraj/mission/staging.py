@@ -90,7 +90,7 @@ def fill_starting_loads(data):
     from launchtraj.mission.orbits import insertion_delta_v
     from launchtraj.mission.target import Target
 
-    if not isinstance(data, dict) or not isinstance(data.get("vehicle"), (dict, object)):
+    if not isinstance(data, dict) or data.get("vehicle") is None:
         return data
     vehicle = _plain(data.get("vehicle"))
     stages = vehicle.get("stages") if isinstance(vehicle, dict) else None

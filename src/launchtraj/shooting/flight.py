@@ -34,6 +34,7 @@ from scipy.integrate import solve_ivp
 
 from launchtraj.mission.design import DESIGN_PARAMETERS, resolved
 from launchtraj.mission.orbits import final_target
+from launchtraj.mission.plan import PhaseSpec
 from launchtraj.physics import orbit
 from launchtraj.shooting.rhs import AscentRHS, PitchLaw
 from launchtraj.shooting.vehicle import SingleStageVehicle
@@ -46,6 +47,9 @@ FREE_CONTROL_TURN_ALTITUDE = 50.0e3
 SEPARATION_FLIGHT_PATH_ANGLE = 30.0
 """Flight-path angle [deg] at the first stage separation that the guess aims for (about what
 two-stage launchers fly: 25-35 deg at first-stage burnout)."""
+DECAY_DEFAULTS = {"decay_rate": PhaseSpec.model_fields["decay_rate"].default,
+                  "normalized": PhaseSpec.model_fields["normalized_decay"].default}
+"""The decay law's options a free-control guess flies: the phase options' defaults."""
 UPPER_STAGE_FINAL_PITCH = -10.0
 """Final pitch [deg] of the bilinear tangent law a free-control upper-stage phase is guessed
 with (the seed's -36.4 deg suits its single stage, which burns from the ground; an upper stage
@@ -361,7 +365,7 @@ def _laws(mission, spec, flown, t, y, t_burnout, t_stop, events, last_pitch, lpo
         dth = lpo or _shared_lpo(mission)
         for law, dt in (("linear_pitch_over", d["pitch_over_duration_s"].default),
                         ("exponential_decay", d["decay_duration_s"].default)):
-            opts = {"decay_rate": 3.0, "normalized": True} if law == "exponential_decay" else {}
+            opts = DECAY_DEFAULTS if law == "exponential_decay" else {}
             yield PitchLaw(law, t, dt, {"delta_theta_lpo": dth}, opts), min(t + dt, cap), \
                 events, False, len(events)
             t = flown.t_end
