@@ -32,9 +32,59 @@ tests)::
 
 At lat = 0, psi = 90 deg they reduce to the seed's eq 6.1-6.4. Singular at V = 0 (gam', psi'),
 at vertical flight cos(gam) = 0 (psi') and at the poles (lon', psi').
+
+The non-thrust part of the heading equation is ``lateral_balance``: V cos(gam) psi' = a_lateral
++ b, used by ``rates`` and by the heading-hold steering (``steering.heading_hold``), which sets
+a_lateral = -b.
 """
 
 import numpy as np
+
+
+def lateral_balance(inputs, derivs, rotation_rate):
+    """b of the heading equation V cos(gam) psi' = a_lateral + b (module docstring)::
+
+        b = - g_n sin(psi) + V^2 cos(gam)^2 sin(psi) tan(lat) / r
+            - 2 w V (sin(gam) cos(psi) cos(lat) - cos(gam) sin(lat))
+            + w^2 r sin(psi) sin(lat) cos(lat)
+
+    Regular at vertical flight (only psi' itself divides by cos(gam)); singular at the poles.
+    Output ``lateral_balance`` [m/s^2].
+    """
+    r = inputs["radius"]
+    lat = inputs["latitude"]
+    v = inputs["speed"]
+    gam = inputs["flight_path_angle"]
+    psi = inputs["heading"]
+    gn = inputs["gravity_north"]
+    w = rotation_rate
+    w2 = w * w
+
+    sg, cg = np.sin(gam), np.cos(gam)
+    sp, cp = np.sin(psi), np.cos(psi)
+    sl, cl = np.sin(lat), np.cos(lat)
+    tl = sl / cl
+    # transport (V^2/r), Coriolis (2 w V) and centripetal (w^2 r) terms
+    tra = v * v * cg * cg * sp * tl / r
+    cor = -2.0 * w * v * (sg * cp * cl - cg * sl)
+    cen = w2 * r * sp * sl * cl
+    out = {"lateral_balance": -gn * sp + tra + cor + cen}
+    if not derivs:
+        return out, None
+    jac = {
+        ("lateral_balance", "radius"): -tra / r + w2 * sp * sl * cl,
+        ("lateral_balance", "latitude"): (v * v * cg * cg * sp / (r * cl * cl)
+                                          + 2.0 * w * v * (sg * cp * sl + cg * cl)
+                                          + w2 * r * sp * (cl * cl - sl * sl)),
+        ("lateral_balance", "speed"): (2.0 * v * cg * cg * sp * tl / r
+                                       - 2.0 * w * (sg * cp * cl - cg * sl)),
+        ("lateral_balance", "flight_path_angle"): (-2.0 * v * v * cg * sg * sp * tl / r
+                                                   - 2.0 * w * v * (cg * cp * cl + sg * sl)),
+        ("lateral_balance", "heading"): (-gn * cp + v * v * cg * cg * cp * tl / r
+                                         + 2.0 * w * v * sg * sp * cl + w2 * r * cp * sl * cl),
+        ("lateral_balance", "gravity_north"): -sp,
+    }
+    return out, jac
 
 
 def rates(inputs, derivs, rotation_rate):
@@ -57,16 +107,16 @@ def rates(inputs, derivs, rotation_rate):
     sp, cp = np.sin(psi), np.cos(psi)
     sl, cl = np.sin(lat), np.cos(lat)
     tl = sl / cl
-    tg = sg / cg
 
-    # Centripetal acceleration of the rotating frame projected on along / normal / lateral.
+    # Centripetal acceleration of the rotating frame projected on along / normal.
     cen_a = w2 * r * cl * (sg * cl - cg * sl * cp)
     cen_n = w2 * r * cl * (cg * cl + sg * sl * cp)
-    cen_l = w2 * r * sp * sl * cl
-    # Terms of gam' and psi' that scale with 1/V (specific forces, gravity, centripetal).
+    # Terms of gam' that scale with 1/V (specific forces, gravity, centripetal).
     p_n = f_n / m - g * cg - gn * sg * cp + cen_n
-    q_l = f_l / m - gn * sp + cen_l
     vcg = v * cg
+    # Heading: V cos(gam) psi' = a_lateral + b (lateral_balance, the one form of b).
+    bal, bal_jac = lateral_balance(inputs, derivs, w)
+    heading_rate = (f_l / m + bal["lateral_balance"]) / vcg
 
     lon_rate = vcg * sp / (r * cl)
     lat_rate = vcg * cp / r
@@ -76,8 +126,7 @@ def rates(inputs, derivs, rotation_rate):
         "latitude_rate": lat_rate,
         "speed_rate": f_a / m - g * sg + gn * cg * cp + cen_a,
         "flight_path_angle_rate": p_n / v + vcg / r + 2.0 * w * cl * sp,
-        "heading_rate": (q_l / vcg + v * cg * sp * tl / r
-                         - 2.0 * w * (tg * cp * cl - sl)),
+        "heading_rate": heading_rate,
     }
     if not derivs:
         return out, None
@@ -118,17 +167,13 @@ def rates(inputs, derivs, rotation_rate):
         ("flight_path_angle_rate", "force_normal"): 1.0 / (m * v),
         ("flight_path_angle_rate", "gravity"): -cg / v,
         ("flight_path_angle_rate", "gravity_north"): -sg * cp / v,
-        # heading
-        ("heading_rate", "radius"): cen_l / (r * vcg) - v * cg * sp * tl / r**2,
-        ("heading_rate", "latitude"): (w2 * r * sp * c2l / vcg + v * cg * sp / (r * cl * cl)
-                                       + 2.0 * w * (tg * cp * sl + cl)),
-        ("heading_rate", "speed"): -q_l / (v * vcg) + cg * sp * tl / r,
-        ("heading_rate", "flight_path_angle"): (q_l * sg / (v * cg * cg) - v * sg * sp * tl / r
-                                                - 2.0 * w * cp * cl / (cg * cg)),
-        ("heading_rate", "heading"): ((-gn * cp + w2 * r * cp * sl * cl) / vcg
-                                      + v * cg * cp * tl / r + 2.0 * w * tg * sp * cl),
+        # heading: psi' = (a_lateral + b) / (V cos(gam)), the chain rule through b and V cos(gam)
         ("heading_rate", "mass"): -f_l / (m * m * vcg),
         ("heading_rate", "force_lateral"): 1.0 / (m * vcg),
-        ("heading_rate", "gravity_north"): -sp / vcg,
     }
+    for (_, wrt), db in bal_jac.items():
+        jac["heading_rate", wrt] = db / vcg
+    jac["heading_rate", "speed"] = jac["heading_rate", "speed"] - heading_rate / v
+    jac["heading_rate", "flight_path_angle"] = (jac["heading_rate", "flight_path_angle"]
+                                                + heading_rate * sg / cg)
     return out, jac

@@ -3,7 +3,7 @@
 The spherical EOM (``eom3d_spherical``) takes the non-gravitational force as components along
 the relative velocity (``force_along``), normal to it in the vertical plane towards increasing
 flight-path angle (``force_normal``) and horizontal to the right, towards increasing heading
-(``force_lateral``). Two steering parametrizations produce them:
+(``force_lateral``). Three steering parametrizations produce them:
 
 pitch / yaw
     Thrust axis at elevation ``pitch`` above the local horizontal and azimuth ``yaw`` clockwise
@@ -27,9 +27,27 @@ angle of attack / bank
         force_lateral = (T sin(alpha) + L) sin(bank)
 
     Regular at alpha = 0 (no arccos of a direction cosine).
+
+heading hold
+    For 3D phases that start vertical, where psi' = (a_lateral + b) / (V cos(gam)) is singular:
+    the lateral thrust component cancels the non-thrust part b of the heading equation
+    (``eom3d_spherical.lateral_balance``), so psi' = 0 and the heading keeps its initial value;
+    the rest of the thrust is at angle of attack ``angle_of_attack`` in the vertical plane, with
+    lift::
+
+        force_lateral = -m b
+        T_v           = sqrt(T^2 - force_lateral^2)
+        force_along   = T_v cos(alpha) - D
+        force_normal  = T_v sin(alpha) + L
+
+    b is regular at vertical flight, so the forces are too. It needs T > |force_lateral| (T_v is
+    NaN otherwise, and its partials blow up as T -> |force_lateral|): the hold is for burning
+    phases. The aerodynamic side force is neglected, as for pitch / yaw.
 """
 
 import numpy as np
+
+from launchtraj.physics import eom3d_spherical
 
 
 def pitch_yaw(inputs, derivs):
@@ -108,4 +126,46 @@ def alpha_bank(inputs, derivs):
         ("force_lateral", "angle_of_attack"): thrust * ca * sb,
         ("force_lateral", "bank_angle"): f_perp * cb,
     }
+    return out, jac
+
+
+_BALANCE_INPUTS = ("radius", "latitude", "speed", "flight_path_angle", "heading", "gravity_north")
+
+
+def heading_hold(inputs, derivs, rotation_rate):
+    """Wind-frame forces with the lateral thrust that holds the heading (module docstring)."""
+    thrust = inputs["thrust"]
+    drag = inputs["drag"]
+    lift = inputs["lift"]
+    alpha = inputs["angle_of_attack"]
+    m = inputs["mass"]
+    bal, bal_jac = eom3d_spherical.lateral_balance(inputs, derivs, rotation_rate)
+    b = bal["lateral_balance"]
+    sa, ca = np.sin(alpha), np.cos(alpha)
+    f_l = -m * b  # a_lateral = -b: psi' = 0
+    t_v = np.sqrt(thrust * thrust - f_l * f_l)  # in-plane thrust
+    out = {
+        "force_along": t_v * ca - drag,
+        "force_normal": t_v * sa + lift,
+        "force_lateral": f_l,
+    }
+    if not derivs:
+        return out, None
+    dtv_dt = thrust / t_v
+    dtv_dfl = -f_l / t_v
+    jac = {
+        ("force_along", "thrust"): dtv_dt * ca,
+        ("force_along", "drag"): -np.ones_like(t_v),
+        ("force_along", "angle_of_attack"): -t_v * sa,
+        ("force_normal", "thrust"): dtv_dt * sa,
+        ("force_normal", "lift"): np.ones_like(t_v),
+        ("force_normal", "angle_of_attack"): t_v * ca,
+    }
+    # force_lateral depends on mass and the state through -m b; T_v through force_lateral.
+    dfl = {"mass": -b}
+    dfl.update({wrt: -m * bal_jac["lateral_balance", wrt] for wrt in _BALANCE_INPUTS})
+    for wrt, d in dfl.items():
+        jac["force_lateral", wrt] = d
+        jac["force_along", wrt] = dtv_dfl * d * ca
+        jac["force_normal", wrt] = dtv_dfl * d * sa
     return out, jac
