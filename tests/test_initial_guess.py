@@ -89,14 +89,14 @@ def test_guess_is_the_propagation_at_every_node(plan):
     prob, group = _build(seed_ssto(plan))
     assert prob.guess_info["kind"] == "propagation"
     flight = group.flight
-    for spec in group.mission.plan.phases:
+    for i, spec in enumerate(group.mission.plan.phases):
         name = spec.name
         flown = flight.phases[name]
         t = prob.get_val(f"traj.{name}.timeseries.time")[:, 0]
         assert t[0] == pytest.approx(flown.t_start, abs=1e-9)
         assert t[-1] == pytest.approx(flown.t_end, abs=1e-9)
         y = flown.state(t)
-        for s in phase_states(spec):
+        for s in phase_states(group.mission, i):
             got = prob.get_val(f"traj.{name}.timeseries.{s}")[:, 0]
             # Radau: the state input nodes are all the nodes, so the values are exact.
             np.testing.assert_allclose(got, y[ROWS[s]], rtol=1e-12, atol=1e-9, err_msg=s)
@@ -132,9 +132,9 @@ def test_propagation_guess_has_far_smaller_defects_than_the_linear_sketch(plan):
     prob, group = _build(seed_ssto(plan))
     d_prop = _worst_defect(prob, group)
     est = estimates(group.mission, group.flight)
-    for spec in group.mission.plan.phases:
+    for i, spec in enumerate(group.mission.plan.phases):
         set_phase_guess(group.traj.phases._get_subsystem(spec.name), est[spec.name],
-                        phase_states(spec))
+                        phase_states(group.mission, i))
     quiet(prob.run_model)
     d_linear = _worst_defect(prob, group)
     # Measured: guidance 1.0e-3 vs 0.18, free pitch 2.6e-3 vs 0.17 (scaled by defect_ref).

@@ -39,6 +39,8 @@ SHARED_INPUT_DEFAULTS: dict[str, tuple[str | None, float | tuple]] = {
     "throttle": (None, 1.0),
     "thrust": ("N", 3.0e6),
     "gravity": ("m/s**2", 9.7),
+    "gravity_north": ("m/s**2", 0.0),
+    "bank_angle": ("rad", 0.0),
     "pitch": ("rad", 0.5),
     # vehicle design (static)
     "reference_area": ("m**2", 10.0),

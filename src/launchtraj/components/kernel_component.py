@@ -86,6 +86,10 @@ class KernelComponent(om.ExplicitComponent):
     def declare_options(self):
         """Declare component-specific options (override)."""
 
+    def rate_tag(self, var: Var) -> str | None:
+        """The state whose rate ``var`` is declared to Dymos as (override to hide one)."""
+        return var.rate_of
+
     def kernel(self, inputs: dict, derivs: bool):  # pragma: no cover - abstract
         raise NotImplementedError
 
@@ -98,7 +102,8 @@ class KernelComponent(om.ExplicitComponent):
             self.add_input(var.name, val=np.broadcast_to(self._default(var), (rows, *var.shape)),
                            units=var.units, desc=var.desc, tags=tags)
         for var in self.outputs:
-            tags = [f"dymos.state_rate_source:{var.rate_of}"] if var.rate_of else []
+            state = self.rate_tag(var)
+            tags = [f"dymos.state_rate_source:{state}"] if state else []
             self.add_output(var.name, val=np.broadcast_to(var.val, (nn, *var.shape)),
                             units=var.units, desc=var.desc, tags=tags)
 

@@ -69,13 +69,60 @@ def plan_against_vehicle(m) -> None:
                              f"anywhere: {sorted(drops)})")
 
 
+INCLINATION_MARGIN_DEG = 0.1
+"""A target inclination closer than this to the site latitude is flown due east (the
+inclination constraint would sit at its extremum, where it has no gradient)."""
+
+
+def _planar_only(m) -> None:
+    """What only the 3D model flies: a site off the equator, an inclination, J2."""
+    site, target = m.launch_site, m.target
+    if site.latitude_deg != 0.0 or site.altitude_m != 0.0:
+        raise ValueError("launch_site: the planar (plan.dimensions = 2) model flies from the "
+                         "equator at sea level: latitude_deg and altitude_m must be 0 (or "
+                         "plan.dimensions = 3)")
+    if target.inclination_deg not in (None, 0.0):
+        raise ValueError(f"target.inclination_deg: {target.inclination_deg:g} deg needs "
+                         "plan.dimensions = 3 (the planar model flies the equator, 0 deg)")
+    if site.launch_azimuth_deg not in (None, 90.0):
+        raise ValueError(f"launch_site.launch_azimuth_deg: {site.launch_azimuth_deg:g} deg "
+                         "needs plan.dimensions = 3 (the planar model flies due east)")
+    if m.environment.gravity != "point_mass":
+        raise ValueError(f"environment.gravity: {m.environment.gravity!r} needs "
+                         "plan.dimensions = 3 (J2 has a northward component)")
+
+
+def _three_d(m) -> None:
+    """A 3D target inclination must be reachable from the site's latitude by a launch in the
+    plane (|lat| <= i <= 180 - |lat|) unless a phase has free yaw (a dogleg)."""
+    site, target = m.launch_site, m.target
+    inc = target.inclination_deg
+    if inc is None:
+        return
+    dogleg = any(p.yaw == "free" for p in m.plan.phases)
+    if site.launch_azimuth_deg is not None and not dogleg:
+        raise ValueError(f"launch_site.launch_azimuth_deg: a fixed azimuth and "
+                         f"target.inclination_deg = {inc:g} over-constrain an ascent in the "
+                         "plane: give one (or add a phase with yaw = 'free')")
+    lat = abs(site.latitude_deg)
+    low, high = lat + INCLINATION_MARGIN_DEG, 180.0 - lat - INCLINATION_MARGIN_DEG
+    if not dogleg and not low <= inc <= high:
+        raise ValueError(
+            f"target.inclination_deg: {inc:g} deg is not reachable from latitude "
+            f"{site.latitude_deg:g} deg by a launch in the orbit plane (it needs "
+            f"{lat:g} < i < {180.0 - lat:g} deg, {INCLINATION_MARGIN_DEG:g} deg clear of "
+            "either end; at the low end leave inclination_deg out and launch due east): add a "
+            "free_control phase with yaw = 'free' to fly a dogleg")
+
+
 def start_and_site(m) -> None:
     """The planar model's site is on the equator at sea level; a pad start begins with the
     vertical lift-off, an in-flight start with a 2D phase."""
     site = m.launch_site
-    if m.plan.dimensions == 2 and (site.latitude_deg != 0.0 or site.altitude_m != 0.0):
-        raise ValueError("launch_site: the planar (plan.dimensions = 2) model flies from the "
-                         "equator at sea level: latitude_deg and altitude_m must be 0")
+    if m.plan.dimensions == 2:
+        _planar_only(m)
+    else:
+        _three_d(m)
     first = m.plan.phases[0]
     if m.in_flight and first.kind == "vertical_liftoff":
         raise ValueError("plan.phases.0: an in-flight start has no vertical lift-off")

@@ -95,8 +95,9 @@ class Environment(Section):
     """Planet, gravity, atmosphere and aerodynamics."""
 
     planet: PlanetModel = Field(default_factory=PlanetModel, description="planet constants")
-    gravity: Literal["point_mass"] = Field("point_mass", description=(
-        "gravity model (point mass, seed eq 6.10)"))
+    gravity: Literal["point_mass", "j2"] = Field("point_mass", description=(
+        "gravity model: point mass (seed eq 6.10) or, in 3D, point mass + J2 oblateness "
+        "(radial and northward components)"))
     atmosphere: AtmosphereModel = Field(default_factory=AtmosphereModel, description=(
         "atmosphere model"))
     aerodynamics: AerodynamicsModel = Field(default_factory=AerodynamicsModel, description=(
@@ -105,4 +106,4 @@ class Environment(Section):
     def ode_options(self) -> dict:
         """Every model option the ODE groups take (``odes.forces.declare_force_options``)."""
         return {"planet": self.planet.planet, **self.atmosphere.ode_options(),
-                **self.aerodynamics.ode_options()}
+                **self.aerodynamics.ode_options(), "gravity": self.gravity}

@@ -13,7 +13,7 @@ from dataclasses import dataclass
 
 from pydantic import Field, model_validator
 
-from launchtraj.constants import G0, SEA_LEVEL_PRESSURE
+from launchtraj.constants import EARTH, G0, SEA_LEVEL_PRESSURE
 from launchtraj.mission import checks, orbits, staging
 from launchtraj.mission.base import Section
 from launchtraj.mission.environment import Environment
@@ -38,6 +38,25 @@ class Drop:
     fairing: bool
 
 
+def _elements_radii(data):
+    """An 'elements' target's perigee and apogee altitudes above this mission's planet."""
+    if not isinstance(data, dict) or "target" not in data:
+        return data
+    target = data["target"]
+    env = data.get("environment") or {}
+    planet = env.get("planet") if isinstance(env, dict) else env.planet
+    radius = EARTH.radius if planet is None else (
+        planet.get("radius_m", EARTH.radius) if isinstance(planet, dict) else planet.radius_m)
+    if isinstance(target, Target):
+        return {**data, "target": target.with_radius(radius)}
+    if isinstance(target, dict) and target.get("kind") == "elements":
+        a, e = target.get("semi_major_axis_m"), target.get("eccentricity")
+        if isinstance(a, (int, float)) and isinstance(e, (int, float)):
+            return {**data, "target": {**target, "perigee_altitude_m": a * (1.0 - e) - radius,
+                                       "apogee_altitude_m": a * (1.0 + e) - radius}}
+    return data
+
+
 class Mission(Section):
     """A launcher mission (module docstring)."""
 
@@ -59,7 +78,7 @@ class Mission(Section):
     @model_validator(mode="before")
     @classmethod
     def _starting_loads(cls, data):
-        return staging.fill_starting_loads(data)
+        return staging.fill_starting_loads(_elements_radii(data))
 
     @model_validator(mode="after")
     def _cross_checks(self):
@@ -137,4 +156,5 @@ class Mission(Section):
         """Delta-v to reach the target from the pad with no losses [m/s]
         (``orbits.insertion_delta_v``; with the circularization, finite or impulsive)."""
         return orbits.insertion_delta_v(self.target, self.planet, orbits.flies_transfer(self)
-                                        or orbits.impulsive_delta_v(self) > 0.0)
+                                        or orbits.impulsive_delta_v(self) > 0.0,
+                                        orbits.pad_rotation_gain(self))

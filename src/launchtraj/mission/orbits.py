@@ -30,15 +30,67 @@ def impulsive_delta_v(mission) -> float:
     return t.circularization_delta_v(mission.planet)
 
 
-def insertion_delta_v(target, planet, circularize: bool) -> float:
+def inertial_azimuth(inclination: float, latitude: float, direction: str) -> float:
+    """Inertial azimuth [rad, clockwise from north] of an orbit of ``inclination`` [rad] over
+    ``latitude`` [rad]: sin(beta_I) = cos(i) / cos(lat) (spherical trigonometry of the orbit
+    plane), the northerly root or the southerly one, pi - beta_I. Needs
+    |lat| <= i <= pi - |lat| (``checks``)."""
+    s = max(-1.0, min(1.0, math.cos(inclination) / math.cos(latitude)))
+    beta = math.asin(s)
+    return beta if direction == "northerly" else math.pi - beta
+
+
+def launch_azimuth(mission) -> float:
+    """``site_launch_azimuth`` of the mission's site, target and planet."""
+    return site_launch_azimuth(mission.launch_site, mission.target, mission.planet)
+
+
+def site_launch_azimuth(site, target, planet) -> float:
+    """Launch azimuth [rad] relative to the rotating planet: the site's given one, else due
+    east without a target inclination, else the inertial azimuth of the target plane turned
+    into the rotating frame with the orbital speed v_o of the insertion and the pad's
+    rotation speed w R cos(lat):
+
+        tan(beta) = (v_o sin(beta_I) - w R cos(lat)) / (v_o cos(beta_I))
+
+    the classical launch-azimuth estimate (the vehicle's own path bends it a little; the
+    inclination is a constraint and beta a design variable)."""
+    if site.launch_azimuth_deg is not None:
+        return math.radians(site.launch_azimuth_deg)
+    if target.inclination_deg is None:
+        return 0.5 * math.pi
+    lat = math.radians(site.latitude_deg)
+    beta_i = inertial_azimuth(math.radians(target.inclination_deg), lat, site.launch_direction)
+    v_o = target.insertion(planet)["inertial_speed"]
+    v_east = v_o * math.sin(beta_i) - planet.rotation_rate * planet.radius * math.cos(lat)
+    return math.atan2(v_east, v_o * math.cos(beta_i))
+
+
+def pad_rotation_gain(mission) -> float:
+    """``site_rotation_gain`` of the mission's site, target and planet."""
+    return site_rotation_gain(mission.launch_site, mission.target, mission.planet)
+
+
+def site_rotation_gain(site, target, planet) -> float:
+    """The pad's rotation speed [m/s] along the launch direction, w R cos(lat) sin(beta):
+    the inertial speed a launch starts with towards its orbit (w R, due east at the
+    equator)."""
+    return planet.rotation_rate * (planet.radius + site.altitude_m) * math.cos(
+        math.radians(site.latitude_deg)) * math.sin(site_launch_azimuth(site, target, planet))
+
+
+def insertion_delta_v(target, planet, circularize: bool, rotation_gain: float | None = None
+                      ) -> float:
     """Delta-v [m/s] to reach the target's perigee state from the pad with no losses: the
     inertial insertion speed raised by the climb to the insertion radius (energy:
-    v_eq^2 = v_p^2 + 2 mu (1 / R - 1 / r_p)), less the pad's rotation speed; with
-    ``circularize``, plus the circularization burn at the apogee."""
+    v_eq^2 = v_p^2 + 2 mu (1 / R - 1 / r_p)), less the pad's rotation speed along the launch
+    (``rotation_gain``; default w R, due east at the equator); with ``circularize``, plus the
+    circularization burn at the apogee."""
     ins = target.insertion(planet)
-    v_inertial = ins["speed"] + planet.rotation_rate * ins["radius"]
+    v_inertial = ins["inertial_speed"]
     climb = v_inertial ** 2 + 2.0 * planet.mu * (1.0 / planet.radius - 1.0 / ins["radius"])
-    dv = math.sqrt(climb) - planet.rotation_rate * planet.radius
+    gain = planet.rotation_rate * planet.radius if rotation_gain is None else rotation_gain
+    dv = math.sqrt(climb) - gain
     if circularize:
         dv += target.circularization_delta_v(planet)
     return dv

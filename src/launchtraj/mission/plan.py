@@ -50,7 +50,8 @@ right after lift-off the flight-path angle turns fastest."""
 
 KIND_OPTIONS = {"decay_rate": "exponential_decay", "normalized_decay": "exponential_decay",
                 "amplitude_base": "bilinear_tangent", "pitch_min_deg": "free_control",
-                "pitch_max_deg": "free_control", "throttle": "free_control"}
+                "pitch_max_deg": "free_control", "throttle": "free_control",
+                "yaw": "free_control"}
 """Phase options that apply to one kind only."""
 
 
@@ -66,6 +67,9 @@ class PhaseSpec(Section):
         "duration of end = duration; for other ends a starting value"))
     throttle: Literal["full", "free"] = Field("full", description=(
         "free_control: 'free' makes the throttle a control in [throttle_min, 1]"))
+    yaw: Literal["plane", "free"] = Field("plane", description=(
+        "3D free_control: 'free' makes the thrust azimuth a control (a dogleg); 'plane' keeps "
+        "the thrust in the vertical plane of the velocity, as the guidance laws do"))
     segments: int | None = Field(None, ge=1, description="grid segments (default by kind)")
     cluster: float | None = Field(None, ge=1.0, description=(
         "segment crowding towards the start (1: uniform; default by kind)"))
@@ -147,7 +151,9 @@ class Branch(Section):
 class Plan(Section):
     """The ascent chain and the branches."""
 
-    dimensions: Literal[2] = Field(2, description="2: planar flight over the equator")
+    dimensions: Literal[2, 3] = Field(2, description=(
+        "2: planar flight over the equator, due east; 3: spherical flight over the rotating "
+        "planet from any site, at any launch azimuth"))
     phases: list[PhaseSpec] = Field(min_length=1, description="ascent phases in order")
     branches: list[Branch] = Field(default_factory=list, description="chains after a separation")
 
@@ -170,6 +176,11 @@ class Plan(Section):
                                  "pitch-over (it decays the pitch-over angle)")
             if p.end == "orbit" and i != len(self.phases) - 1:
                 raise ValueError(f"phases.{i}: end = 'orbit' is the last ascent phase's end")
+        for i, p in enumerate(self.phases):
+            if p.yaw == "free" and (self.dimensions == 2 or self.ode(i) != "ascent_3d"):
+                raise ValueError(f"phases.{i}: yaw = 'free' needs plan.dimensions = 3 and a "
+                                 "phase that does not start vertical (after the lift-off the "
+                                 "thrust holds the launch azimuth)")
         if self.phases[-1].end != "orbit":
             raise ValueError(f"the last ascent phase ({self.phases[-1].name!r}) must end on "
                              "the target: end = 'orbit'")
@@ -190,6 +201,23 @@ class Plan(Section):
     def names(self) -> tuple[str, ...]:
         """Ascent phase names in flight order."""
         return tuple(p.name for p in self.phases)
+
+    def ode(self, i: int) -> str:
+        """The ODE ascent phase ``i`` flies (``odes.wiring.STATES``): 'vertical_rise' for the
+        vertical lift-off; in 2D 'ascent_2d'; in 3D 'ascent_3d_hold' for the phases that start
+        (nearly) vertical, the pitch-over, the decay and a free-control phase right after the
+        lift-off (the heading equation is singular at 90 deg: their thrust holds the launch
+        azimuth), else 'ascent_3d' with the heading a state."""
+        p = self.phases[i]
+        if p.kind == "vertical_liftoff":
+            return "vertical_rise"
+        if self.dimensions == 2:
+            return "ascent_2d"
+        after_liftoff = i > 0 and self.phases[i - 1].kind == "vertical_liftoff"
+        if p.kind in ("linear_pitch_over", "exponential_decay") or (
+                p.kind == "free_control" and after_liftoff):
+            return "ascent_3d_hold"
+        return "ascent_3d"
 
     def phases_of(self, stage: str) -> tuple[PhaseSpec, ...]:
         """The ascent phases in which ``stage`` burns, in order."""

@@ -87,8 +87,8 @@ def fill_starting_loads(data):
     ``minimum_mass_loads`` (module docstring); anything malformed is left for the model's
     own validation to report."""
     from launchtraj.mission.environment import PlanetModel
-    from launchtraj.mission.orbits import insertion_delta_v
-    from launchtraj.mission.target import Target
+    from launchtraj.mission.orbits import insertion_delta_v, site_rotation_gain
+    from launchtraj.mission.target import LaunchSite, Target
 
     if not isinstance(data, dict) or data.get("vehicle") is None:
         return data
@@ -106,7 +106,9 @@ def fill_starting_loads(data):
         phases = _plain(data.get("plan", {})).get("phases", [])
         circularize = any(isinstance(p, dict) and p.get("end") == "transfer" for p in phases) \
             or target.circularization == "impulsive"
-        need = insertion_delta_v(target, planet, circularize)
+        site = LaunchSite.model_validate(_plain(data.get("launch_site", {})))
+        need = insertion_delta_v(target, planet, circularize,
+                                 site_rotation_gain(site, target, planet))
         fairing = (vehicle.get("fairing") or {}).get("mass_kg", 0.0)
         payload = vehicle.get("payload_mass_kg", 0.0) + fairing
         loads = minimum_mass_loads(stages, payload, need)

@@ -14,11 +14,20 @@ MIN_ORBIT_ALTITUDE_M = 80.0e3
 
 
 class LaunchSite(Section):
-    """The pad. The planar (2D) model flies over the equator due east."""
+    """The pad. The planar (2D) model flies over the equator due east; in 3D the site is
+    anywhere and the launch azimuth comes from the target's inclination or is given."""
 
-    latitude_deg: float = Field(0.0, ge=-90.0, le=90.0, description="geodetic latitude")
-    longitude_deg: float = Field(0.0, ge=-180.0, le=360.0, description="longitude")
-    altitude_m: float = Field(0.0, description="pad altitude above the reference sphere")
+    latitude_deg: float = Field(0.0, ge=-89.0, le=89.0, description=(
+        "geocentric latitude (the spherical equations are singular at the poles)"))
+    longitude_deg: float = Field(0.0, ge=-180.0, le=360.0, description="east longitude")
+    altitude_m: float = Field(0.0, ge=0.0, le=5.0e3, description=(
+        "pad altitude above the reference sphere"))
+    launch_azimuth_deg: float | None = Field(None, ge=-180.0, le=360.0, description=(
+        "3D: launch azimuth, clockwise from north, fixed (default: from target.inclination_deg "
+        "and launch_direction, a design variable; without an inclination 90, due east)"))
+    launch_direction: Literal["northerly", "southerly"] = Field("northerly", description=(
+        "3D: which of the two azimuths that reach target.inclination_deg (northerly: the "
+        "ascending node is passed first)"))
 
 
 class InitialState(Section):
@@ -45,11 +54,19 @@ class InitialState(Section):
 class Target(Section):
     """The orbit the ascent ends on (osculating, at insertion)."""
 
-    kind: Literal["circular", "perigee_apogee"] = Field("circular", description=(
-        "'circular' (altitude_m) or 'perigee_apogee' (insertion at the perigee)"))
+    kind: Literal["circular", "perigee_apogee", "elements"] = Field("circular", description=(
+        "'circular' (altitude_m), 'perigee_apogee' (insertion at the perigee) or 'elements' "
+        "(semi_major_axis_m, eccentricity; insertion at the perigee)"))
     altitude_m: float | None = Field(None, description="circular orbit altitude")
     perigee_altitude_m: float | None = Field(None, description="perigee altitude")
     apogee_altitude_m: float | None = Field(None, description="apogee altitude")
+    semi_major_axis_m: float | None = Field(None, gt=0.0, description=(
+        "elements: semi-major axis (from the planet centre)"))
+    eccentricity: float | None = Field(None, ge=0.0, lt=1.0, description=(
+        "elements: eccentricity"))
+    inclination_deg: float | None = Field(None, ge=0.0, le=180.0, description=(
+        "3D: inclination of the orbit plane, constrained at insertion (none: the launch "
+        "azimuth decides it)"))
     circularization: Literal["none", "impulsive"] = Field("none", description=(
         "perigee_apogee: 'impulsive' adds an impulsive circularization burn at the apogee by "
         "the last stage (its propellant from the rocket equation); a finite burn is a plan "
@@ -57,6 +74,18 @@ class Target(Section):
 
     @model_validator(mode="after")
     def _complete(self):
+        elements = ("semi_major_axis_m", "eccentricity")
+        if self.kind == "elements":
+            if self.altitude_m is not None or self.semi_major_axis_m is None or \
+                    self.eccentricity is None:
+                raise ValueError("kind = 'elements' takes semi_major_axis_m and eccentricity")
+            if self.circularization != "none":
+                raise ValueError("circularization applies to perigee_apogee targets")
+            if self.perigee_altitude_m is None:  # a Target alone: the mission fills them in
+                return self
+            return self._reachable_altitude()
+        if any(getattr(self, k) is not None for k in elements):
+            raise ValueError(f"{list(elements)} belong to kind = 'elements'")
         if self.kind == "circular":
             if self.circularization != "none":
                 raise ValueError("circularization applies to perigee_apogee targets")
@@ -78,6 +107,9 @@ class Target(Section):
             if self.apogee_altitude_m < self.perigee_altitude_m:
                 raise ValueError(f"apogee_altitude_m ({self.apogee_altitude_m}) is below "
                                  f"perigee_altitude_m ({self.perigee_altitude_m})")
+        return self._reachable_altitude()
+
+    def _reachable_altitude(self):
         if self.perigee_altitude < MIN_ORBIT_ALTITUDE_M:
             raise ValueError(f"target altitude {self.perigee_altitude:g} m is below "
                              f"{MIN_ORBIT_ALTITUDE_M:g} m, where drag decays any orbit")
@@ -91,6 +123,16 @@ class Target(Section):
     def apogee_altitude(self) -> float:
         return self.altitude_m if self.kind == "circular" else self.apogee_altitude_m
 
+    def with_radius(self, planet_radius: float) -> Target:
+        """An 'elements' target with its perigee and apogee altitudes above ``planet_radius``
+        (r_p, r_a = a (1 -+ e)); any other target unchanged. ``Mission`` calls it."""
+        if self.kind != "elements":
+            return self
+        a, e = self.semi_major_axis_m, self.eccentricity
+        return Target(**{**self.model_dump(exclude_unset=True),
+                         "perigee_altitude_m": a * (1.0 - e) - planet_radius,
+                         "apogee_altitude_m": a * (1.0 + e) - planet_radius})
+
     def insertion(self, planet, which: str = "perigee") -> dict:
         """Radius [m], speed relative to the rotating planet [m/s] and flight-path angle [rad]
         at the perigee (or apogee) of the target, flown eastward over the equator.
@@ -103,7 +145,8 @@ class Target(Section):
         r = r_p if which == "perigee" else r_a
         a = 0.5 * (r_p + r_a)
         v = math.sqrt(planet.mu * (2.0 / r - 1.0 / a))
-        return {"radius": r, "speed": v - planet.rotation_rate * r, "flight_path_angle": 0.0}
+        return {"radius": r, "speed": v - planet.rotation_rate * r, "flight_path_angle": 0.0,
+                "inertial_speed": v}
 
     def circularization_delta_v(self, planet) -> float:
         """Inertial delta-v [m/s] of the burn at the apogee that circularizes the orbit:

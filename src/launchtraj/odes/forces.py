@@ -5,6 +5,9 @@ path-constraint outputs every ODE has. Which components an ODE holds and how the
 
 from launchtraj.constants import EARTH, Planet
 
+GRAVITY_MODELS = ("point_mass", "j2")
+"""Gravity model names: point mass (seed eq 6.10), point mass + J2 (spherical 3D)."""
+
 ATMOSPHERES = ("standard", "exponential_a", "exponential_b", "exponential")
 """Atmosphere model names: seed 6.3.2 layered (smoothed), seed 6.3.1 a/b, custom exponential."""
 
@@ -20,6 +23,9 @@ def declare_force_options(options):
                          "'standard': gamma; 'exponential_a/b': p_ref")
     options.declare("drag_table", default=None, allow_none=True,
                     desc="Cd(Mach) table object or CSV path; None: the shipped table")
+    options.declare("gravity", default="point_mass", values=GRAVITY_MODELS,
+                    desc="'point_mass' (seed eq 6.10) or 'j2' (3D only: radial and northward "
+                         "components)")
     options.declare("drag_coefficient", default=None, allow_none=True, types=(int, float),
                     desc="constant Cd (times drag_coefficient_scale); when set, no table and "
                          "no Mach number")

@@ -1,8 +1,8 @@
 """The wiring of every ODE, written once: which components, in which order, promoting what.
 
-``ode_links(kind, num_nodes, options)`` lists the ``Link``s of an ODE ('ascent_2d' or
-'vertical_rise'); the OpenMDAO ODE groups add them as subsystems (``odes.ascent_2d``,
-``odes.vertical_rise``) and the kernel right-hand sides of the shooting propagator and of the
+``ode_links(kind, num_nodes, options)`` lists the ``Link``s of an ODE ('ascent_2d',
+'ascent_3d', 'ascent_3d_hold' or 'vertical_rise'); the OpenMDAO ODE groups add them as
+subsystems (``odes.ascent_2d``, ``odes.ascent_3d``, ``odes.vertical_rise``) and the kernel right-hand sides of the shooting propagator and of the
 verification evaluate the same components' kernels in the same order (``KernelChain``). One
 list, two consumers: the collocation model and the explicit integration cannot disagree on
 how the models connect.
@@ -24,9 +24,15 @@ from launchtraj.components.atmosphere.exponential import ExponentialAtmosphereCo
 from launchtraj.components.atmosphere.mach import MachNumberComp
 from launchtraj.components.atmosphere.standard import StandardAtmosphereComp
 from launchtraj.components.eom.altitude import AltitudeComp
+from launchtraj.components.eom.alpha_bank_steering import AlphaBankSteeringComp
 from launchtraj.components.eom.eom2d import Eom2DComp
+from launchtraj.components.eom.heading_hold_steering import HeadingHoldSteeringComp
+from launchtraj.components.eom.pitch_yaw_steering import PitchYawSteeringComp
+from launchtraj.components.eom.spherical import SphericalEomComp
 from launchtraj.components.eom.vertical_rise import VerticalRiseEomComp
+from launchtraj.components.gravity.j2_spherical import J2SphericalGravityComp
 from launchtraj.components.gravity.point_mass import PointMassGravityComp
+from launchtraj.components.orbit.inertial_velocity import InertialVelocityComp
 from launchtraj.components.path.angle_of_attack import AngleOfAttackComp
 from launchtraj.components.path.axial_acceleration import AxialAccelerationComp
 from launchtraj.components.path.dynamic_pressure_angle_of_attack import (
@@ -38,11 +44,19 @@ from launchtraj.components.propulsion.thrust import ThrustComp
 from launchtraj.variables import SHARED_INPUT_DEFAULTS
 
 STATES = {"ascent_2d": ("radius", "longitude", "speed", "flight_path_angle", "mass"),
+          "ascent_3d": ("radius", "longitude", "latitude", "speed", "flight_path_angle",
+                        "heading", "mass"),
+          "ascent_3d_hold": ("radius", "longitude", "latitude", "speed", "flight_path_angle",
+                             "mass"),
           "vertical_rise": ("radius", "speed", "mass")}
-"""The states of each ODE, in order (the vertical rise holds longitude and flight path)."""
+"""The states of each ODE, in order (the vertical rise holds longitude and flight path; the
+3D hold form holds the heading)."""
 
-STATE_UNITS = {"radius": "m", "longitude": "rad", "speed": "m/s", "flight_path_angle": "rad",
-               "mass": "kg"}
+FULL_STATES = {2: STATES["ascent_2d"], 3: STATES["ascent_3d"]}
+"""Every state of a flight of 2 or 3 dimensions, in order: what a propagation carries."""
+
+STATE_UNITS = {"radius": "m", "longitude": "rad", "latitude": "rad", "speed": "m/s",
+               "flight_path_angle": "rad", "heading": "rad", "mass": "kg"}
 
 
 @dataclass(frozen=True)
@@ -93,15 +107,18 @@ def _air(nn, options) -> list[Link]:
     return links
 
 
-def force_links(nn, options) -> list[Link]:
-    """Altitude, atmosphere, Cd, dynamic pressure, drag, thrust, mass flow, gravity."""
+def force_links(nn, options, j2: bool = True) -> list[Link]:
+    """Altitude, atmosphere, Cd, dynamic pressure, drag, thrust, mass flow, gravity (point
+    mass, or J2 with its northward component when ``j2`` allows it)."""
     planet = options["planet"]
+    gravity = Link("gravity", PointMassGravityComp(num_nodes=nn, planet=planet))
+    if j2 and options.get("gravity", "point_mass") == "j2":
+        gravity = Link("gravity", J2SphericalGravityComp(num_nodes=nn, planet=planet))
     return [Link("altitude", AltitudeComp(num_nodes=nn, planet=planet)), *_air(nn, options),
             Link("dynamic_pressure", DynamicPressureComp(num_nodes=nn)),
             Link("drag", DragForceComp(num_nodes=nn)),
             Link("thrust", ThrustComp(num_nodes=nn)),
-            Link("mass_flow", MassFlowComp(num_nodes=nn)),
-            Link("gravity", PointMassGravityComp(num_nodes=nn, planet=planet))]
+            Link("mass_flow", MassFlowComp(num_nodes=nn)), gravity]
 
 
 def path_links(nn) -> list[Link]:
@@ -120,21 +137,44 @@ def ode_links(kind: str, nn: int, options: dict) -> list[Link]:
     'ascent_2d': seed eq 6.1-6.4 with the steering from ``options['guidance']`` (a guidance
     component class, with ``guidance_options``) or, when None, ``pitch`` an input and the
     angle of attack pitch - flight path. 'vertical_rise': seed eq 6.5's 1D rise.
+    'ascent_3d': the spherical EOM (``physics.eom3d_spherical``) with the same pitch steering
+    and the thrust in the vertical plane of the velocity (bank 0), or with ``options['yaw']``
+    'free' a ``yaw`` input too (``physics.steering.pitch_yaw``); 'ascent_3d_hold': the thrust
+    also steered sideways to hold the heading, an input (``physics.steering.heading_hold``:
+    the phases that start vertical, where the heading equation is singular). The 3D forms
+    add the inertial velocity of the orbit conditions (``physics.insertion``).
     """
-    links = force_links(nn, options)
+    # the 1D rise (a few seconds, latitude a static input) keeps point-mass gravity: J2
+    # changes g there by about 0.2 % (``docs/models.md``)
+    links = force_links(nn, options, j2=kind != "vertical_rise")
     planet = options["planet"]
-    if kind == "ascent_2d":
+    if kind not in STATES:
+        raise ValueError(f"unknown ODE kind {kind!r}: one of {sorted(STATES)}")
+    if kind != "vertical_rise":
         guidance = options.get("guidance")
         if guidance is not None:
             links.append(Link("guidance", guidance(num_nodes=nn,
                                                    **options.get("guidance_options", {}))))
         else:
             links.append(Link("angle_of_attack", AngleOfAttackComp(num_nodes=nn)))
+    if kind == "ascent_2d":
+        if options.get("gravity", "point_mass") != "point_mass":
+            raise ValueError("the planar ODE has point-mass gravity only (J2 needs 3D)")
         links.append(Link("eom", Eom2DComp(num_nodes=nn, planet=planet)))
     elif kind == "vertical_rise":
         links.append(Link("eom", VerticalRiseEomComp(num_nodes=nn, planet=planet)))
     else:
-        raise ValueError(f"unknown ODE kind {kind!r}: 'ascent_2d' or 'vertical_rise'")
+        if kind == "ascent_3d_hold":
+            steering = HeadingHoldSteeringComp(num_nodes=nn, planet=planet)
+        elif options.get("yaw", "plane") == "free":
+            steering = PitchYawSteeringComp(num_nodes=nn)
+        else:
+            steering = AlphaBankSteeringComp(num_nodes=nn)
+        # the held heading is an input: its rate must not be declared a state rate to Dymos
+        eom = SphericalEomComp(num_nodes=nn, planet=planet,
+                               heading_state=kind != "ascent_3d_hold")
+        links += [Link("steering", steering), Link("eom", eom),
+                  Link("inertial_velocity", InertialVelocityComp(num_nodes=nn, planet=planet))]
     return links + path_links(nn)
 
 

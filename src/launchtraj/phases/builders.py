@@ -1,6 +1,8 @@
 """One Dymos phase builder per guidance law of the seed (section 6.1, eq 6.5-6.9).
 
-Each builder returns a configured ``dymos.Phase``: ODE and guidance component, states with
+Each builder returns a configured ``dymos.Phase``: ODE and guidance component (``ode``: the
+planar 'ascent_2d', or the spherical 'ascent_3d' / 'ascent_3d_hold' of ``odes.wiring``; the
+vertical lift-off is 1D in both), states with
 scaling from a ``PhaseEstimate`` (itself derived from the vehicle and the target), time options
 with the guidance law's ``t_phase`` / ``t_duration`` targets, vehicle quantities and guidance
 design parameters as static parameters. Every builder takes ``air``: extra ODE options
@@ -19,13 +21,12 @@ from launchtraj.components.guidance.exponential_decay import ExponentialDecayGui
 from launchtraj.components.guidance.gravity_turn import GravityTurnGuidanceComp
 from launchtraj.components.guidance.linear_pitch_over import LinearPitchOverGuidanceComp
 from launchtraj.constants import EARTH, Planet
-from launchtraj.odes.ascent_2d import Ascent2DODE
 from launchtraj.odes.vertical_rise import VerticalRiseODE
 from launchtraj.phases.common import (
-    STATES_2D,
     STATES_VERTICAL,
     PhaseEstimate,
     add_flight_timeseries,
+    add_flight_ode,
     add_states,
     add_vehicle_parameters,
     make_transcription,
@@ -40,12 +41,13 @@ def _ode_kwargs(planet, atmosphere, drag_table, air=None):
 
 
 def _phase_2d(estimate, vehicle, guidance, guidance_options, transcription, num_segments,
-              order, planet, atmosphere, drag_table, timed, segment_ends=None, air=None):
+              order, planet, atmosphere, drag_table, timed, segment_ends=None, air=None,
+              ode="ascent_2d"):
     ode_kwargs = _ode_kwargs(planet, atmosphere, drag_table, air)
     ode_kwargs.update(guidance=guidance, guidance_options=guidance_options or {})
-    phase = dm.Phase(ode_class=Ascent2DODE, ode_init_kwargs=ode_kwargs,
-                     transcription=make_transcription(transcription, num_segments, order,
-                                                                   segment_ends))
+    phase = dm.Phase(transcription=make_transcription(transcription, num_segments, order,
+                                                      segment_ends))
+    states = add_flight_ode(phase, ode, ode_kwargs, estimate)
     time_kwargs = {}
     if timed:
         # The guidance laws take local phase time and the phase duration (docs/phases.md,
@@ -54,10 +56,10 @@ def _phase_2d(estimate, vehicle, guidance, guidance_options, transcription, num_
         time_kwargs = {"time_phase_targets": ["t_phase"], "t_duration_targets": ["t_duration"]}
     phase.set_time_options(units="s", duration_bounds=estimate.duration_bounds,
                            **time_scaling(estimate), **time_kwargs)
-    add_states(phase, STATES_2D, estimate, planet)
+    add_states(phase, states, estimate, planet)
     add_vehicle_parameters(phase, vehicle)
     add_flight_timeseries(phase, ("pitch", "angle_of_attack", "altitude", "dynamic_pressure",
-                                  "thrust"))
+                                  "thrust"), ode)
     return phase
 
 
@@ -97,7 +99,7 @@ def _add_delta_theta_lpo(phase, estimate: PhaseEstimate):
 def linear_pitch_over_phase(estimate: PhaseEstimate, vehicle: dict, transcription="radau",
                             num_segments: int = 3, order: int = 3, planet: Planet = EARTH,
                             atmosphere: str = "standard", drag_table=None,
-                           segment_ends=None, air=None) -> dm.Phase:
+                           segment_ends=None, air=None, ode="ascent_2d") -> dm.Phase:
     """Linear pitch-over (seed eq 6.6): alpha from 0 to -delta_theta_lpo over the phase.
 
     Parameter ``delta_theta_lpo`` [rad] (static, design variable, bounds 0.1-8 deg as in seed
@@ -105,7 +107,7 @@ def linear_pitch_over_phase(estimate: PhaseEstimate, vehicle: dict, transcriptio
     """
     phase = _phase_2d(estimate, vehicle, LinearPitchOverGuidanceComp, None, transcription,
                       num_segments, order, planet, atmosphere, drag_table, timed=True,
-                      segment_ends=segment_ends, air=air)
+                      segment_ends=segment_ends, air=air, ode=ode)
     _add_delta_theta_lpo(phase, estimate)
     return phase
 
@@ -114,7 +116,7 @@ def exponential_decay_phase(estimate: PhaseEstimate, vehicle: dict, transcriptio
                             num_segments: int = 3, order: int = 3, planet: Planet = EARTH,
                             atmosphere: str = "standard", drag_table=None, segment_ends=None,
                             air=None, decay_rate: float = 3.0,
-                            normalized: bool = True) -> dm.Phase:
+                            normalized: bool = True, ode="ascent_2d") -> dm.Phase:
     """Exponential decay of the angle of attack (seed eq 6.7), from -delta_theta_lpo to 0.
 
     ``normalized=True`` (default) makes alpha reach exactly 0 at the end, so pitch is
@@ -125,7 +127,7 @@ def exponential_decay_phase(estimate: PhaseEstimate, vehicle: dict, transcriptio
     phase = _phase_2d(estimate, vehicle, ExponentialDecayGuidanceComp,
                       {"decay_rate": decay_rate, "normalized": normalized}, transcription,
                       num_segments, order, planet, atmosphere, drag_table, timed=True,
-                      segment_ends=segment_ends, air=air)
+                      segment_ends=segment_ends, air=air, ode=ode)
     _add_delta_theta_lpo(phase, estimate)
     return phase
 
@@ -133,7 +135,7 @@ def exponential_decay_phase(estimate: PhaseEstimate, vehicle: dict, transcriptio
 def gravity_turn_phase(estimate: PhaseEstimate, vehicle: dict, transcription="radau",
                        num_segments: int = 3, order: int = 3, planet: Planet = EARTH,
                        atmosphere: str = "standard", drag_table=None,
-                       segment_ends=None, air=None) -> dm.Phase:
+                       segment_ends=None, air=None, ode="ascent_2d") -> dm.Phase:
     """Gravity turn (seed eq 6.8): pitch = flight-path angle, no time targets, no parameters.
 
     Its end is an event (altitude 50 km in the seed): a final boundary constraint on a free
@@ -141,13 +143,13 @@ def gravity_turn_phase(estimate: PhaseEstimate, vehicle: dict, transcription="ra
     """
     return _phase_2d(estimate, vehicle, GravityTurnGuidanceComp, None, transcription,
                      num_segments, order, planet, atmosphere, drag_table, timed=False,
-                     segment_ends=segment_ends, air=air)
+                     segment_ends=segment_ends, air=air, ode=ode)
 
 
 def bilinear_tangent_phase(estimate: PhaseEstimate, vehicle: dict, transcription="radau",
                            num_segments: int = 5, order: int = 3, planet: Planet = EARTH,
                            atmosphere: str = "standard", drag_table=None, segment_ends=None,
-                           air=None, amplitude_base: float = 100.0) -> dm.Phase:
+                           air=None, amplitude_base: float = 100.0, ode="ascent_2d") -> dm.Phase:
     """Bilinear tangent law (seed eq 6.9) from pitch_initial to pitch_final.
 
     Parameters (static, design variables): ``xi`` [-] in [-1, 1], ``pitch_initial`` [rad]
@@ -157,7 +159,7 @@ def bilinear_tangent_phase(estimate: PhaseEstimate, vehicle: dict, transcription
     phase = _phase_2d(estimate, vehicle, BilinearTangentGuidanceComp,
                       {"amplitude_base": amplitude_base}, transcription, num_segments, order,
                       planet, atmosphere, drag_table, timed=True, segment_ends=segment_ends,
-                      air=air)
+                      air=air, ode=ode)
     par = estimate.parameters
     phase.add_parameter("xi", val=par.get("xi", 0.0), units=None, opt=True, lower=-1.0,
                         upper=1.0, static_target=True, targets=["xi"])
@@ -176,7 +178,7 @@ def bilinear_tangent_phase(estimate: PhaseEstimate, vehicle: dict, transcription
 def coast_phase(estimate: PhaseEstimate, vehicle: dict, transcription="radau",
                 num_segments: int = 6, order: int = 3, planet: Planet = EARTH,
                 atmosphere: str = "standard", drag_table=None, segment_ends=None,
-                air=None) -> dm.Phase:
+                air=None, ode="ascent_2d") -> dm.Phase:
     """Coast with the engines off: the 2D ascent ODE with ``engine_count`` 0 (no thrust, no
     mass flow, seed eq 6.22-6.24 with n = 0), drag still acting.
 
@@ -186,7 +188,7 @@ def coast_phase(estimate: PhaseEstimate, vehicle: dict, transcription="radau",
     """
     phase = _phase_2d(estimate, dict(vehicle, engine_count=0.0), GravityTurnGuidanceComp,
                       None, transcription, num_segments, order, planet, atmosphere,
-                      drag_table, timed=False, segment_ends=segment_ends, air=air)
+                      drag_table, timed=False, segment_ends=segment_ends, air=air, ode=ode)
     return phase
 
 

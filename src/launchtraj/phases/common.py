@@ -9,6 +9,8 @@ import numpy as np
 
 from launchtraj.constants import EARTH, Planet
 
+from launchtraj.odes.ascent_2d import Ascent2DODE
+from launchtraj.odes.ascent_3d import Ascent3DODE
 from launchtraj.odes.wiring import STATE_UNITS, STATES
 
 STATES_2D = STATES["ascent_2d"]
@@ -21,8 +23,8 @@ VEHICLE_PARAMETERS = {"isp": "s", "mass_flow_max": "kg/s", "nozzle_exit_area": "
 
 # Smallest state spans used for scaling: below these a phase's change is noise, and a span of
 # zero (a state that stays constant in the estimate) must not give an infinite scaler.
-_MIN_SPAN = {"radius": 100.0, "longitude": 1.0e-3, "speed": 10.0,
-             "flight_path_angle": 0.05, "mass": 1.0e3}
+_MIN_SPAN = {"radius": 100.0, "longitude": 1.0e-3, "latitude": 1.0e-3, "speed": 10.0,
+             "flight_path_angle": 0.05, "heading": 0.05, "mass": 1.0e3}
 
 
 @dataclass
@@ -107,6 +109,25 @@ def add_states(phase: dm.Phase, names, estimate: PhaseEstimate, planet: Planet =
                         **kwargs)
 
 
+def add_flight_ode(phase: dm.Phase, ode: str, ode_kwargs: dict, estimate: PhaseEstimate):
+    """Give ``phase`` the flight ODE ``ode`` ('ascent_2d', 'ascent_3d', 'ascent_3d_hold');
+    the hold form gets its ``heading`` parameter (the launch azimuth, set by the trajectory).
+    Returns the phase's states."""
+    if ode == "ascent_2d":
+        phase.options["ode_class"], kwargs = Ascent2DODE, dict(ode_kwargs)
+    elif ode in ("ascent_3d", "ascent_3d_hold"):
+        phase.options["ode_class"] = Ascent3DODE
+        kwargs = dict(ode_kwargs, hold=ode == "ascent_3d_hold")
+    else:
+        raise ValueError(f"unknown flight ODE {ode!r}: 'ascent_2d', 'ascent_3d' or "
+                         "'ascent_3d_hold'")
+    phase.options["ode_init_kwargs"] = kwargs
+    if ode == "ascent_3d_hold":
+        phase.add_parameter("heading", val=estimate.parameters.get("heading", 0.5 * np.pi),
+                            units="rad", opt=False, static_target=False, targets=["heading"])
+    return STATES[ode]
+
+
 def add_vehicle_parameters(phase: dm.Phase, vehicle: dict):
     """Vehicle quantities as fixed static parameters (a trajectory may override them)."""
     for name, units in VEHICLE_PARAMETERS.items():
@@ -114,11 +135,15 @@ def add_vehicle_parameters(phase: dm.Phase, vehicle: dict):
                             static_target=True, targets=[name], include_timeseries=False)
 
 
-def add_flight_timeseries(phase: dm.Phase, names=("altitude", "dynamic_pressure", "thrust")):
+def add_flight_timeseries(phase: dm.Phase, names=("altitude", "dynamic_pressure", "thrust"),
+                          ode: str = "ascent_2d"):
     """Timeseries outputs every phase reports: ``names`` and the path quantities
-    (``odes.forces.PATH_OUTPUTS``: axial acceleration, q alpha, free-molecular heat flux)."""
+    (``odes.forces.PATH_OUTPUTS``: axial acceleration, q alpha, free-molecular heat flux);
+    a 3D phase also its inertial speed and the cosine of its orbit's inclination."""
     from launchtraj.odes.forces import PATH_OUTPUTS
 
+    if ode != "ascent_2d":
+        names = (*names, "inertial_speed", "cos_inclination")
     for name in names:
         phase.add_timeseries_output(name, units=_TIMESERIES_UNITS[name])
     for name, units in PATH_OUTPUTS.items():
@@ -126,6 +151,7 @@ def add_flight_timeseries(phase: dm.Phase, names=("altitude", "dynamic_pressure"
 
 
 _TIMESERIES_UNITS = {"altitude": "m", "dynamic_pressure": "Pa", "thrust": "N",
+                     "inertial_speed": "m/s", "cos_inclination": None,
                      "mass_flow": "kg/s", "pitch": "rad", "angle_of_attack": "rad"}
 
 

@@ -13,10 +13,9 @@ import dymos as dm
 import numpy as np
 
 from launchtraj.constants import EARTH, Planet
-from launchtraj.odes.ascent_2d import Ascent2DODE
 from launchtraj.phases.common import (
-    STATES_2D,
     PhaseEstimate,
+    add_flight_ode,
     add_flight_timeseries,
     add_states,
     add_vehicle_parameters,
@@ -32,7 +31,8 @@ def free_control_phase(estimate: PhaseEstimate, vehicle: dict, transcription="ra
                        num_segments: int = 20, order: int = 3, planet: Planet = EARTH,
                        atmosphere: str = "standard", drag_table=None, segment_ends=None,
                        throttle: bool = False, throttle_min: float = 0.1,
-                       pitch_bounds=PITCH_BOUNDS, air=None) -> dm.Phase:
+                       pitch_bounds=PITCH_BOUNDS, air=None, ode="ascent_2d",
+                       yaw: bool = False) -> dm.Phase:
     """2D ascent phase (seed eq 6.1-6.4) steered by a free pitch history.
 
     Controls
@@ -46,18 +46,27 @@ def free_control_phase(estimate: PhaseEstimate, vehicle: dict, transcription="ra
         seed vehicle, hence a non-zero default floor; ``throttle=False`` keeps the ODE's
         default of 1 (full throttle, as in the guidance-law phases).
 
-    ``air``: extra ODE options (``atmosphere_options``, ``drag_coefficient``).
+    yaw [rad] (only with ``yaw=True``, 3D ``ode='ascent_3d'``)
+        The thrust azimuth, clockwise from north, unbounded, continuity and rate continuity
+        enforced (a dogleg); without it the thrust stays in the velocity's vertical plane.
+
+    ``air``: extra ODE options (``atmosphere_options``, ``drag_coefficient``, ``gravity``);
+    ``ode``: 'ascent_2d', 'ascent_3d' or 'ascent_3d_hold' (``phases.common.add_flight_ode``).
     The scaling of states and time comes from ``estimate`` (``phases.common``); the control
     guess is the caller's (``set_control_val`` or ``launchtraj.trajectory.guess``).
     """
     ode_kwargs = {"planet": planet, "atmosphere": atmosphere, "drag_table": drag_table,
                   "guidance": None, **(air or {})}
-    phase = dm.Phase(ode_class=Ascent2DODE, ode_init_kwargs=ode_kwargs,
-                     transcription=make_transcription(transcription, num_segments, order,
+    if yaw:
+        if ode != "ascent_3d":
+            raise ValueError(f"a yaw control needs the 3D ODE with a heading state, not {ode!r}")
+        ode_kwargs["yaw"] = "free"
+    phase = dm.Phase(transcription=make_transcription(transcription, num_segments, order,
                                                       segment_ends))
+    states = add_flight_ode(phase, ode, ode_kwargs, estimate)
     phase.set_time_options(units="s", duration_bounds=estimate.duration_bounds,
                            **time_scaling(estimate))
-    add_states(phase, STATES_2D, estimate, planet)
+    add_states(phase, states, estimate, planet)
     add_vehicle_parameters(phase, vehicle)
     phase.add_control("pitch", units="rad", opt=True, lower=pitch_bounds[0],
                       upper=pitch_bounds[1], ref=1.0, continuity=True, rate_continuity=True,
@@ -68,6 +77,9 @@ def free_control_phase(estimate: PhaseEstimate, vehicle: dict, transcription="ra
         phase.add_control("throttle", units=None, opt=True, lower=throttle_min, upper=1.0,
                           ref=1.0, continuity=True, rate_continuity=True,
                           targets=["throttle"])
+    if yaw:
+        phase.add_control("yaw", units="rad", opt=True, ref=1.0, continuity=True,
+                          rate_continuity=True, targets=["yaw"])
     add_flight_timeseries(phase, ("angle_of_attack", "altitude", "dynamic_pressure", "thrust",
-                                  "mass_flow"))
+                                  "mass_flow"), ode)
     return phase

@@ -8,12 +8,14 @@ a ``run_model`` per call would cost two orders of magnitude more, and the propag
 right-hand side thousands of times per trajectory. The pitch comes from the phase's guidance
 law (``PitchLaw``, the guidance kernels) and enters the chain as the free-control input.
 
-Two forms:
+The forms are the ODEs of ``odes.wiring.STATES``:
 
 - vertical rise (``vertical``), states (radius, speed, mass): pitch and flight-path angle held at
   90 deg, ``vertical_rise.rates``; starts from rest (speed 0 exactly) since it has no 1/v term;
-- planar ascent (``planar``), states (radius, longitude, speed, flight_path_angle, mass),
-  ``eom2d.rates`` with the pitch of the phase's guidance law (``PitchLaw``).
+- planar ascent ('ascent_2d'), states (radius, longitude, speed, flight_path_angle, mass),
+  ``eom2d.rates`` with the pitch of the phase's guidance law (``PitchLaw``);
+- spherical ascent ('ascent_3d', and 'ascent_3d_hold' with the heading held by the thrust),
+  ``eom3d_spherical.rates`` with the same pitch (``steered``).
 """
 
 from __future__ import annotations
@@ -109,17 +111,20 @@ class AscentRHS:
         As the ODE group's ``atmosphere`` option: the exponential models give density and
         pressure, the speed of sound still comes from the standard atmosphere.
     latitude : float
-        Launch-site latitude for the vertical rise [rad]; the planar EOM is equatorial, so 0.
+        Launch-site latitude for the vertical rise [rad] (the planar EOM is equatorial: 0).
     atmosphere_options : dict, optional
         As the ODE group's ``atmosphere_options``: ``gamma`` ('standard'), ``rho_ref``,
         ``h_scale``, ``p_ref`` (exponential models; 'exponential' needs the first two).
     drag_coefficient : float, optional
         A constant Cd instead of the vehicle's table (times its drag_coefficient_scale).
+    gravity : {'point_mass', 'j2'}
+        Gravity of the 3D forms (the planar one is point mass).
     """
 
     def __init__(self, vehicle: SingleStageVehicle, planet: Planet = EARTH,
                  atmosphere_model: str = "standard", latitude: float = 0.0,
-                 atmosphere_options: dict | None = None, drag_coefficient: float | None = None):
+                 atmosphere_options: dict | None = None, drag_coefficient: float | None = None,
+                 gravity: str = "point_mass"):
         if atmosphere_model not in ("standard", "exponential_a", "exponential_b",
                                     "exponential"):
             raise ValueError(f"unknown atmosphere model {atmosphere_model!r}")
@@ -130,6 +135,9 @@ class AscentRHS:
                    "atmosphere_options": dict(atmosphere_options or {}),
                    "drag_table": vehicle.resolved_drag_table(),
                    "drag_coefficient": drag_coefficient, "guidance": None}
+        self._options = options
+        self._gravity = gravity
+        self._chains = {}
         self._planar = KernelChain("ascent_2d", options)
         self._vertical = KernelChain("vertical_rise", options)
         self._static = {"throttle": _a(vehicle.throttle),
@@ -173,3 +181,39 @@ class AscentRHS:
     def planar(self, law: PitchLaw):
         """Return f(t, y) for y = (radius, longitude, speed, flight_path_angle, mass)."""
         return self.planar_steered(law.pitch)
+
+    def chain(self, form: str, yaw: str = "plane") -> KernelChain:
+        """The kernel chain of ODE ``form`` (3D ones with this RHS's gravity)."""
+        key = (form, yaw)
+        if key not in self._chains:
+            opts = dict(self._options)
+            if form != "ascent_2d":
+                opts.update(gravity=self._gravity, yaw=yaw)
+            self._chains[key] = KernelChain(form, opts)
+        return self._chains[key]
+
+    def steered(self, form: str, pitch, throttle=None, heading: float | None = None,
+                yaw=None):
+        """f(t, y) of ODE ``form`` ('ascent_2d', 'ascent_3d', 'ascent_3d_hold'), y its states
+        (``STATES[form]``), with ``pitch(t, fpa)`` [rad], an optional ``throttle(t)``, the
+        held ``heading`` [rad] of the hold form and an optional thrust azimuth ``yaw(t)``."""
+        if form == "ascent_2d" and yaw is None:
+            return self.planar_steered(pitch, throttle)
+        chain = self.chain(form, "plane" if yaw is None else "free")
+        names = STATES[form]
+        k_fpa = names.index("flight_path_angle")
+        static = dict(self._static)
+        if heading is not None:
+            static["heading"] = _a(heading)
+
+        def f(t, y):
+            values = dict(static, pitch=pitch(t, y[k_fpa:k_fpa + 1]))
+            for k, name in enumerate(names):
+                values[name] = y[k:k + 1]
+            if throttle is not None:
+                values["throttle"] = _a(throttle(t))
+            if yaw is not None:
+                values["yaw"] = _a(yaw(t))
+            return chain.rates(values)
+
+        return f

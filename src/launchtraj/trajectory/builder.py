@@ -16,11 +16,10 @@ import dymos as dm
 import numpy as np
 
 from launchtraj.mission.design import resolved
-from launchtraj.mission.orbits import final_target
+from launchtraj.mission.orbits import final_target, launch_azimuth
+from launchtraj.odes.wiring import FULL_STATES, STATES
 from launchtraj.phases.builders import PHASE_BUILDERS
 from launchtraj.phases.common import (
-    STATES_2D,
-    STATES_VERTICAL,
     VEHICLE_PARAMETERS,
     PhaseEstimate,
     clustered_segment_ends,
@@ -37,9 +36,19 @@ LAW_END_PARAMETERS = {"linear_pitch_over": "pitch_over_duration_s",
                       "exponential_decay": "decay_duration_s"}
 
 
-def phase_states(spec) -> tuple[str, ...]:
-    """The states of a phase: the vertical rise has no longitude nor flight-path angle."""
-    return STATES_VERTICAL if spec.kind == "vertical_liftoff" else STATES_2D
+AZIMUTH_RANGE_DEG = 20.0
+"""A free launch azimuth stays within this of its estimate (``orbits.launch_azimuth``)."""
+
+
+def phase_states(mission, i: int) -> tuple[str, ...]:
+    """The states of ascent phase ``i``: those of its ODE (``Plan.ode``)."""
+    return STATES[mission.plan.ode(i)]
+
+
+def azimuth_free(mission) -> bool:
+    """The launch azimuth is a design variable: 3D, a target inclination, none given."""
+    return mission.plan.dimensions == 3 and mission.target.inclination_deg is not None and \
+        mission.launch_site.launch_azimuth_deg is None
 
 
 def stage_parameter(stage: str, quantity: str) -> str:
@@ -50,7 +59,12 @@ def stage_parameter(stage: str, quantity: str) -> str:
 def estimates(mission, flight) -> dict[str, PhaseEstimate]:
     """Phase-end values and duration bounds of every ascent phase from the propagation."""
     out = {}
-    for spec in mission.plan.phases:
+    names = FULL_STATES[mission.plan.dimensions]
+    for i, spec in enumerate(mission.plan.phases):
+        # the rise's site latitude, the hold form's launch azimuth (phase parameters)
+        extra = {"vertical_rise": {"latitude": np.deg2rad(mission.launch_site.latitude_deg)},
+                 "ascent_3d_hold": {"heading": launch_azimuth(mission)}}.get(
+                     mission.plan.ode(i), {})
         flown = flight.phases[spec.name]
         t0, t1 = flown.t_start, flown.t_end
         d = max(t1 - t0, 1.0)
@@ -68,8 +82,8 @@ def estimates(mission, flight) -> dict[str, PhaseEstimate]:
             burn = [flight.phases[p.name] for p in mission.plan.phases_of(spec.stage)]
             y0 = burn[0].state(burn[0].t_start)[:, 0]
             y1 = burn[-1].state(burn[-1].t_end)[:, 0]
-        out[spec.name] = PhaseEstimate(t0, d, dict(zip(STATES_2D, y0)),
-                                       dict(zip(STATES_2D, y1)), duration_bounds=bounds)
+        out[spec.name] = PhaseEstimate(t0, d, dict(zip(names, y0)), dict(zip(names, y1)),
+                                       duration_bounds=bounds, parameters=dict(extra))
     return out
 
 
@@ -84,10 +98,14 @@ def _param_kwargs(spec, key, ref=None) -> dict:
 
 def _make_phase(mission, i, spec, estimate, transcription, order, segments_factor):
     env = mission.environment.ode_options()
+    air = {"atmosphere_options": env["atmosphere_options"],
+           "drag_coefficient": env["drag_coefficient"]}
+    if mission.plan.dimensions == 3:
+        air["gravity"] = env["gravity"]
     common = {"transcription": transcription, "order": order, "planet": env["planet"],
-              "atmosphere": env["atmosphere"], "drag_table": env["drag_table"],
-              "air": {"atmosphere_options": env["atmosphere_options"],
-                      "drag_coefficient": env["drag_coefficient"]}}
+              "atmosphere": env["atmosphere"], "drag_table": env["drag_table"], "air": air}
+    if spec.kind != "vertical_liftoff":
+        common["ode"] = mission.plan.ode(i)
     n = max(1, int(round(spec.num_segments * segments_factor)))
     ends = None if spec.segment_cluster == 1.0 else clustered_segment_ends(n,
                                                                          spec.segment_cluster)
@@ -98,7 +116,8 @@ def _make_phase(mission, i, spec, estimate, transcription, order, segments_facto
                                   throttle=spec.throttle == "free",
                                   throttle_min=stage.engine.throttle_min,
                                   pitch_bounds=(np.deg2rad(spec.pitch_min_deg),
-                                                np.deg2rad(spec.pitch_max_deg)), **common)
+                                                np.deg2rad(spec.pitch_max_deg)),
+                                  yaw=spec.yaw == "free", **common)
     return PHASE_BUILDERS[spec.kind](estimate, values, num_segments=n, segment_ends=ends,
                                      **common, **spec.law_options())
 
@@ -122,10 +141,11 @@ def build_trajectory(mission, flight, transcription="radau", order: int = 3,
         phases[spec.name] = traj.add_phase(spec.name, _make_phase(
             mission, i, spec, est[spec.name], transcription, order, segments_factor))
     _vehicle_parameters(traj, mission)
-    _start(phases[specs[0].name], specs[0], mission, est[specs[0].name])
+    _start(phases[specs[0].name], mission, est[specs[0].name])
     dropped_after = {d.after for d in mission.drops()}
     for i in range(1, len(specs)):
-        _link(traj, phases, specs[i - 1], specs[i], with_mass=i - 1 not in dropped_after)
+        _link(traj, phases, mission, i, with_mass=i - 1 not in dropped_after)
+    _launch_azimuth(traj, phases, mission)
     for i, spec in enumerate(specs):
         _end(traj, phases, mission, i, spec)
     _guidance_parameters(traj, phases, mission)
@@ -147,32 +167,58 @@ def _vehicle_parameters(traj, mission):
                                desc=f"{q} of stage {stage.name}")
 
 
-def _start(phase, spec, mission, estimate):
+def _start(phase, mission, estimate):
+    """Time 0; the pad's radius and rest (the vertical rise), or the given in-flight state
+    (its heading free with a free launch azimuth); the mass free (the mass budget sets it)."""
     phase.set_time_options(fix_initial=True, initial_ref=None)
     phase.set_state_options("mass", fix_initial=False, lower=1.0,
                             ref=estimate.initial["mass"])
+    fixed = ("radius", "speed")
     if mission.in_flight:
-        for state in ("radius", "longitude", "speed", "flight_path_angle"):
-            phase.set_state_options(state, fix_initial=True)
-    else:
-        phase.set_state_options("radius", fix_initial=True)
-        phase.set_state_options("speed", fix_initial=True)
+        fixed = tuple(n for n in phase_states(mission, 0) if n != "mass" and not (
+            n == "heading" and azimuth_free(mission)))
+    for state in fixed:
+        phase.set_state_options(state, fix_initial=True)
 
 
-def _link(traj, phases, prev, spec, with_mass: bool):
-    """Time and states continuous from ``prev`` into ``spec``; the mass too unless something
-    is dropped between them (then the mass budget links it)."""
-    mass = ["mass"] if with_mass else []
+def _link(traj, phases, mission, i, with_mass: bool):
+    """Time and the states both phases have continuous from phase ``i - 1`` into ``i``; the
+    mass too unless something is dropped between them (then the mass budget links it). After
+    the vertical rise the position and the vertical flight path are fixed (the rise holds
+    them); out of a phase holding the launch azimuth, the heading state starts at it."""
+    prev, spec = mission.plan.phases[i - 1], mission.plan.phases[i]
+    before, after = phase_states(mission, i - 1), phase_states(mission, i)
+    shared = [n for n in after if n in before and n != "mass"]
+    if with_mass:
+        shared.append("mass")
     if prev.kind == "vertical_liftoff":
-        # the vertical rise keeps longitude 0 and the flight path at 90 deg
-        phases[spec.name].set_state_options("flight_path_angle", fix_initial=True)
-        phases[spec.name].set_state_options("longitude", fix_initial=True)
-        traj.link_phases([prev.name, spec.name], vars=["time", "radius", "speed", *mass])
+        for held in ("flight_path_angle", "longitude", "latitude"):
+            if held in after:
+                phases[spec.name].set_state_options(held, fix_initial=True)
         if spec.kind == "free_control":
             phases[spec.name].set_control_options("pitch", fix_initial=True)
+    traj.link_phases([prev.name, spec.name], vars=["time", *shared])
+    if mission.plan.ode(i - 1) == "ascent_3d_hold" and "heading" in after:
+        traj.add_linkage_constraint(prev.name, spec.name, "heading", "heading", loc_a="final",
+                                    loc_b="initial", units="rad", ref=1.0e-2)
+
+
+def _launch_azimuth(traj, phases, mission):
+    """One trajectory parameter ``launch_azimuth`` for every phase holding the heading: a
+    design variable within ``AZIMUTH_RANGE_DEG`` of its estimate when the inclination is a
+    target, else fixed."""
+    held = [s.name for i, s in enumerate(mission.plan.phases)
+            if mission.plan.ode(i) == "ascent_3d_hold"]
+    if not held:
         return
-    traj.link_phases([prev.name, spec.name],
-                     vars=["time", "radius", "longitude", "speed", "flight_path_angle", *mass])
+    beta = launch_azimuth(mission)
+    kw = {"opt": False}
+    if azimuth_free(mission):
+        half = np.deg2rad(AZIMUTH_RANGE_DEG)
+        kw = {"opt": True, "lower": beta - half, "upper": beta + half, "ref": 1.0}
+    traj.add_parameter("launch_azimuth", val=beta, units="rad", static_target=False,
+                       targets={name: "heading" for name in held},
+                       desc="launch azimuth, clockwise from north", **kw)
 
 
 def _end(traj, phases, mission, i, spec):
@@ -183,9 +229,11 @@ def _end(traj, phases, mission, i, spec):
         phase.add_parameter("liftoff_altitude", units="m", static_target=True, targets=[],
                             include_timeseries=False,
                             **_param_kwargs(spec, "liftoff_altitude_m", 100.0))
+        # h_lo above the pad (the altitude is above the reference sphere)
         traj.add_linkage_constraint(spec.name, spec.name, "altitude", "liftoff_altitude",
                                     loc_a="final", loc_b="final", mult_a=1.0, mult_b=-1.0,
-                                    units="m", equals=0.0, ref=100.0)
+                                    units="m", equals=mission.launch_site.altitude_m,
+                                    ref=100.0)
     elif spec.kind in LAW_END_PARAMETERS:
         value, lower, upper, fixed = resolved(LAW_END_PARAMETERS[spec.kind],
                                               spec.design.get(LAW_END_PARAMETERS[spec.kind]))
@@ -208,13 +256,29 @@ def _end(traj, phases, mission, i, spec):
         phase.add_boundary_constraint("flight_path_angle", loc="final", equals=0.0,
                                       units="rad", ref=1.0e-2)
     elif end in ("transfer", "orbit"):
-        target = final_target(mission) if end == "orbit" else mission.target
-        ins = target.insertion(mission.planet)
-        for state, ref in (("radius", 1.0e3), ("speed", 10.0), ("flight_path_angle", 1.0e-2)):
-            phase.add_boundary_constraint(state, loc="final", equals=ins[state],
-                                          units={"radius": "m", "speed": "m/s",
-                                                 "flight_path_angle": "rad"}[state], ref=ref)
+        _insertion(phase, mission, end)
     _path_constraints(phase, mission, spec)
+
+
+def _insertion(phase, mission, end):
+    """The perigee state of the orbit the phase ends on: radius, speed and a horizontal
+    velocity (the relative flight-path angle is zero exactly when the inertial one is: the
+    planet's rotation adds a horizontal velocity). In 2D the speed is the relative one (the
+    plane is the equator's), in 3D the inertial speed (``physics.insertion``), and at the end
+    on the target the inclination (its cosine, smooth at 0 and 180 deg) when one is set."""
+    target = final_target(mission) if end == "orbit" else mission.target
+    ins = target.insertion(mission.planet)
+    speed = "speed" if mission.plan.dimensions == 2 else "inertial_speed"
+    phase.add_boundary_constraint("radius", loc="final", equals=ins["radius"], units="m",
+                                  ref=1.0e3)
+    phase.add_boundary_constraint(speed, loc="final", equals=ins[speed], units="m/s",
+                                  ref=10.0)
+    phase.add_boundary_constraint("flight_path_angle", loc="final", equals=0.0, units="rad",
+                                  ref=1.0e-2)
+    if end == "orbit" and mission.plan.dimensions == 3 and \
+            mission.target.inclination_deg is not None:
+        phase.add_boundary_constraint("cos_inclination", loc="final", equals=float(
+            np.cos(np.deg2rad(mission.target.inclination_deg))), ref=1.0e-3)
 
 
 def _path_constraints(phase, mission, spec):

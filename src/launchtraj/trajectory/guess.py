@@ -12,9 +12,9 @@ from __future__ import annotations
 
 import numpy as np
 
+from launchtraj.mission.orbits import launch_azimuth
+from launchtraj.odes.wiring import FULL_STATES
 from launchtraj.trajectory.builder import phase_states
-
-_ROW = {"radius": 0, "longitude": 1, "speed": 2, "flight_path_angle": 3, "mass": 4}
 
 
 def node_times(phase, t_initial: float, duration: float) -> np.ndarray:
@@ -42,7 +42,8 @@ def _within(duration: float, bounds) -> float:
 
 def set_flight_guess(traj, mission, flight) -> None:
     """Set every ascent phase of ``traj`` from ``flight`` (call after ``prob.setup()``)."""
-    for spec in mission.plan.phases:
+    row = {name: k for k, name in enumerate(FULL_STATES[mission.plan.dimensions])}
+    for i, spec in enumerate(mission.plan.phases):
         phase = traj.phases._get_subsystem(spec.name)
         flown = flight.phases[spec.name]
         t0, duration = flown.t_start, _within(flown.t_end - flown.t_start,
@@ -50,10 +51,12 @@ def set_flight_guess(traj, mission, flight) -> None:
         phase.set_time_val(initial=t0, duration=duration, units="s")
         t = node_times(phase, t0, duration)
         y = flown.state(t)
-        for name in phase_states(spec):
-            phase.set_state_val(name, y[_ROW[name]], time_vals=t)
+        for name in phase_states(mission, i):
+            phase.set_state_val(name, y[row[name]], time_vals=t)
         if spec.kind == "free_control":
             _set_control(phase, "pitch", flown.pitch(t), t)
+            if spec.yaw == "free":  # the guess flies the thrust in the velocity's plane
+                _set_control(phase, "yaw", y[row["heading"]], t)
             if spec.throttle == "free":
                 _set_control(phase, "throttle", np.ones_like(t), t)
         # a phase the propagation did not fly (after a failure: a stand-still estimate) has
@@ -67,6 +70,8 @@ def set_flight_guess(traj, mission, flight) -> None:
                     phase.set_parameter_val(name, params[name])
         if spec.kind == "linear_pitch_over" and "delta_theta_lpo" in params:
             traj.set_parameter_val("delta_theta_lpo", params["delta_theta_lpo"])
+    if any(mission.plan.ode(i) == "ascent_3d_hold" for i in range(len(mission.plan.phases))):
+        traj.set_parameter_val("launch_azimuth", launch_azimuth(mission))
 
 
 def model_values(prob, group, prefix: str = "") -> dict:

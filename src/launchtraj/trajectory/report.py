@@ -15,6 +15,7 @@ from pathlib import Path
 import numpy as np
 
 from launchtraj import __version__, plots
+from launchtraj.odes.wiring import FULL_STATES
 
 SUMMARY_NAME, REPORT_NAME, PLOT_NAME, CASES_NAME = ("summary.json", "report.txt",
                                                     "histories.png", "cases.sql")
@@ -101,8 +102,10 @@ def report_text(s: dict) -> str:
                      f"{p['used']:.1f} kg")
     if s["converged"]:
         orb = s["orbit"]
+        inc = orb.get("inclination_deg")
         lines.append(f"  orbit {orb['perigee_altitude'] / 1e3:.2f} x "
-                     f"{orb['apogee_altitude'] / 1e3:.2f} km")
+                     f"{orb['apogee_altitude'] / 1e3:.2f} km" +
+                     ("" if inc is None else f", inclination {inc:.3f} deg"))
     ver = s["verification_max_rel_error"]
     lines.append(f"  max dynamic pressure {s['max_dynamic_pressure_pa'] / 1e3:.1f} kPa; "
                  f"re-integration mismatch {'-' if ver is None else f'{ver:.1e}'}")
@@ -124,6 +127,15 @@ def history(result: dict, mission) -> dict:
     return hist
 
 
+def ground_range(longitude, latitude) -> np.ndarray:
+    """Great-circle angle [rad] from the first point to each point (the haversine form,
+    well conditioned at small angles): the downrange of a 3D flight over a sphere."""
+    lon0, lat0 = longitude[0], latitude[0]
+    h = np.sin(0.5 * (latitude - lat0)) ** 2 + np.cos(lat0) * np.cos(latitude) * np.sin(
+        0.5 * (longitude - lon0)) ** 2
+    return 2.0 * np.arcsin(np.sqrt(np.clip(h, 0.0, 1.0)))
+
+
 def reintegration_history(result: dict, mission) -> dict | None:
     """The verification's explicit integration of every phase as a plotted history (states
     only; the vertical rise holds its flight path at 90 deg)."""
@@ -131,18 +143,19 @@ def reintegration_history(result: dict, mission) -> dict | None:
     if ver is None:
         return None
     r0 = float(mission.planet.radius)
-    parts = {k: [] for k in ("time", "altitude", "longitude", "speed", "flight_path_angle",
-                             "mass")}
+    names = FULL_STATES[mission.plan.dimensions]
+    parts = {k: [] for k in ("time", "altitude", *names[1:])}
     for spec in mission.plan.phases:
-        t, y = ver["histories"][spec.name]
-        if spec.kind == "vertical_liftoff":  # (radius, speed, mass)
-            y = np.vstack([y[0], np.zeros_like(t), y[1], np.full_like(t, 0.5 * np.pi), y[2]])
+        t, y = ver["histories"][spec.name]  # full states, the rise's held ones filled in
         parts["time"].append(t)
         parts["altitude"].append(y[0] - r0)
-        for k, row in (("longitude", 1), ("speed", 2), ("flight_path_angle", 3), ("mass", 4)):
+        for row, k in enumerate(names[1:], start=1):
             parts[k].append(y[row])
     hist = {k: np.concatenate(v) for k, v in parts.items()}
-    hist["downrange"] = r0 * hist["longitude"]
+    if mission.plan.dimensions == 2:
+        hist["downrange"] = r0 * hist["longitude"]
+    else:
+        hist["downrange"] = r0 * ground_range(hist["longitude"], hist["latitude"])
     return hist
 
 

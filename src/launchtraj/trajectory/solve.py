@@ -20,7 +20,9 @@ from launchtraj.trajectory.group import OBJECTIVES, MissionTrajectoryGroup
 from launchtraj.trajectory.guess import set_flight_guess
 
 CONVERGED_TOLERANCES = {"radius": 1.0, "speed": 1.0e-2, "flight_path_angle": 1.0e-5}
-"""Final-state errors [m, m/s, rad] within which a successful run counts as converged."""
+"""Final-state errors [m, m/s, rad] within which a successful run counts as converged; in 3D
+the speed is the inertial one and the inclination [deg] is within ``INCLINATION_TOLERANCE``."""
+INCLINATION_TOLERANCE_DEG = 1.0e-3
 
 
 def build_problem(mission, transcription="radau", order: int = 3,
@@ -63,11 +65,11 @@ def phase_table(prob, mission, prefix: str = "traj") -> dict:
     from launchtraj.trajectory.builder import phase_states
 
     out, previous = {}, None
-    for spec in mission.plan.phases:
+    for i, spec in enumerate(mission.plan.phases):
         ts = f"{prefix}.{spec.name}.timeseries"
         row = {"stage": spec.stage, "kind": spec.kind, "end": spec.end,
                "t_start": _val(prob, f"{ts}.time", 0), "t_end": _val(prob, f"{ts}.time", -1)}
-        for state in phase_states(spec):
+        for state in phase_states(mission, i):
             row[f"{state}_start"] = _val(prob, f"{ts}.{state}", 0)
             row[f"{state}_end"] = _val(prob, f"{ts}.{state}", -1)
         row["design"] = _phase_design(prob, spec, prefix, previous)
@@ -134,9 +136,8 @@ def solve(mission, transcription="radau", order: int = 3, segments_factor: float
     phases = phase_table(prob, mission)
     last = phases[mission.plan.names[-1]]
     final = {k[:-4]: v for k, v in last.items() if k.endswith("_end")}
-    ins = final_target(mission).insertion(mission.planet)
-    errors = {k: final[k] - ins[k] for k in CONVERGED_TOLERANCES}
-    within = all(abs(errors[k]) <= tol for k, tol in CONVERGED_TOLERANCES.items())
+    errors, tolerances, orbit = _final_errors(prob, mission, final, last["t_end"])
+    within = all(abs(errors[k]) <= tol for k, tol in tolerances.items())
     violation = settings.constraint_violation(drv)
     stages = [s.name for s in mission.vehicle.stages]
     propellant = {s: {"load": _val(prob, f"{s}:propellant_mass"),
@@ -154,7 +155,7 @@ def solve(mission, transcription="radau", order: int = 3, segments_factor: float
         "gross_liftoff_mass": _val(prob, "gross_liftoff_mass"),
         "payload_mass": _val(prob, "payload_mass"), "propellant": propellant,
         "final": final, "final_errors": errors,
-        "orbit": verification.planar_orbit(final, mission.planet), "phases": phases,
+        "orbit": orbit, "phases": phases,
         "drops": _drops(prob, mission),
         "max_dynamic_pressure": _series_max(prob, mission, "dynamic_pressure"),
         "max_axial_acceleration": _series_max(prob, mission, "axial_acceleration"),
@@ -170,6 +171,27 @@ def solve(mission, transcription="radau", order: int = 3, segments_factor: float
     if verify and success:
         out["verification"] = verification.verify_flight(prob, mission)
     return out
+
+
+def _final_errors(prob, mission, final, t_end):
+    """Errors of the final state against the insertion, their tolerances, and the orbit
+    reached (``verify.planar_orbit`` / ``verify.spherical_orbit``)."""
+    from launchtraj.trajectory import verify as verification
+
+    ins = final_target(mission).insertion(mission.planet)
+    tolerances = dict(CONVERGED_TOLERANCES)
+    if mission.plan.dimensions == 2:
+        errors = {k: final[k] - ins[k] for k in tolerances}
+        return errors, tolerances, verification.planar_orbit(final, mission.planet)
+    orbit = verification.spherical_orbit(final, mission.planet, t_end)
+    last = f"traj.{mission.plan.names[-1]}.timeseries"
+    errors = {"radius": final["radius"] - ins["radius"],
+              "speed": _val(prob, f"{last}.inertial_speed", -1) - ins["inertial_speed"],
+              "flight_path_angle": final["flight_path_angle"]}
+    if mission.target.inclination_deg is not None:
+        errors["inclination_deg"] = orbit["inclination_deg"] - mission.target.inclination_deg
+        tolerances["inclination_deg"] = INCLINATION_TOLERANCE_DEG
+    return errors, tolerances, orbit
 
 
 def _drops(prob, mission) -> list[dict]:

@@ -17,9 +17,9 @@ import numpy as np
 from scipy.integrate import solve_ivp
 from scipy.interpolate import make_interp_spline
 
-from launchtraj.phases.common import STATES_2D
-from launchtraj.physics import orbit
-from launchtraj.shooting.flight import stage_rhs
+from launchtraj.odes.wiring import FULL_STATES, STATES
+from launchtraj.physics import frames, orbit
+from launchtraj.shooting.flight import VERTICAL, Form, stage_rhs
 from launchtraj.shooting.rhs import PitchLaw
 
 def planar_orbit(final: dict, planet) -> dict:
@@ -29,6 +29,23 @@ def planar_orbit(final: dict, planet) -> dict:
     elements, _ = orbit.planar(state, False, planet.mu, planet.radius, planet.rotation_rate)
     return {k: float(elements[k][0]) for k in ("perigee_altitude", "apogee_altitude",
                                                "eccentricity", "semi_major_axis")}
+
+
+def spherical_orbit(final: dict, planet, time: float) -> dict:
+    """Osculating orbit of a final 3D state at ``time`` (``physics.frames`` to the inertial
+    Cartesian state, v_I = v_rel + w x r, then ``physics.orbit.cartesian``): perigee and
+    apogee altitude [m], eccentricity, semi-major axis [m], inclination, RAAN and argument of
+    perigee [deg] (RAAN from the x axis through the prime meridian at t = 0)."""
+    state = {k: np.array([final[k]]) for k in ("radius", "longitude", "latitude", "speed",
+                                               "flight_path_angle", "heading")}
+    state["time"] = np.array([time])
+    cart, _ = frames.spherical_to_cartesian(state, False, planet.rotation_rate)
+    el, _ = orbit.cartesian(cart, False, planet.mu, planet.radius)
+    out = {k: float(el[k][0]) for k in ("perigee_altitude", "apogee_altitude", "eccentricity",
+                                        "semi_major_axis")}
+    for k in ("inclination", "raan", "argument_of_perigee"):
+        out[f"{k}_deg"] = float(np.degrees(el[k][0]))
+    return out
 
 
 def _series(prob, path):
@@ -42,15 +59,17 @@ def _spline(t, values):
 
 
 def _steering(prob, spec, ts, t0, duration):
-    """(pitch(t, fpa), throttle(t) or None) of a 2D phase as collocated."""
+    """(pitch(t, fpa), throttle(t) or None, yaw(t) or None) of a phase as collocated."""
     name = spec.name
     if spec.kind == "free_control":
         t = _series(prob, f"{ts}.time")
         pitch = _spline(t, _series(prob, f"{ts}.pitch"))
-        throttle = None
+        throttle = yaw = None
         if spec.throttle == "free":
             throttle = _spline(t, _series(prob, f"{ts}.throttle"))
-        return (lambda tt, phi: np.atleast_1d(pitch(tt)) + 0.0 * phi), throttle
+        if spec.yaw == "free":
+            yaw = _spline(t, _series(prob, f"{ts}.yaw"))
+        return (lambda tt, phi: np.atleast_1d(pitch(tt)) + 0.0 * phi), throttle, yaw
     law = "gravity_turn" if spec.kind == "coast" else spec.kind
     params = {}
     if law in ("linear_pitch_over", "exponential_decay"):
@@ -60,22 +79,32 @@ def _steering(prob, spec, ts, t0, duration):
             params[p] = float(_series(prob, f"traj.{name}.parameter_vals:{p}")[0])
     timed = law in ("linear_pitch_over", "exponential_decay", "bilinear_tangent")
     pl = PitchLaw(law, t0, duration if timed else None, params, spec.law_options())
-    return pl.pitch, None
+    return pl.pitch, None, None
 
 
 def verify_flight(prob, mission, rtol: float = 1e-10) -> dict:
     """Re-integrate every ascent phase (module docstring). Returns ``worst`` (largest relative
     mismatch at any phase end), ``per_phase`` ({phase: {state: relative mismatch}}),
-    ``final`` (the last phase's), ``histories`` ({phase: (t, states (5, n))}), ``nfev``."""
+    ``final`` (the last phase's), ``histories`` ({phase: (t, full states (n_states, n))},
+    ``odes.wiring.FULL_STATES`` rows), ``nfev``."""
     names = mission.plan.names
     target = mission.target
+    last = f"traj.{names[-1]}.timeseries"
     m0 = float(_series(prob, f"traj.{names[0]}.timeseries.mass")[0])
-    m_f = float(_series(prob, f"traj.{names[-1]}.timeseries.mass")[-1])
-    lon_f = float(_series(prob, f"traj.{names[-1]}.timeseries.longitude")[-1])
+    m_f = float(_series(prob, f"{last}.mass")[-1])
+    lon = _series(prob, f"{last}.longitude")
     ins = target.insertion(mission.planet)
     scale = {"radius": target.apogee_altitude, "speed": ins["speed"],
-             "flight_path_angle": 0.5 * np.pi, "mass": max(m0 - m_f, 1.0),
-             "longitude": max(abs(lon_f), 1e-6)}
+             "flight_path_angle": 0.5 * np.pi, "heading": 0.5 * np.pi,
+             "mass": max(m0 - m_f, 1.0), "longitude": max(abs(lon[-1] - lon[0]), 1e-6)}
+    if mission.plan.dimensions == 3:
+        lat = _series(prob, f"{last}.latitude")
+        scale["latitude"] = max(abs(lat[-1] - np.deg2rad(mission.launch_site.latitude_deg)),
+                                1e-3)
+    full = FULL_STATES[mission.plan.dimensions]
+    site = {"longitude": np.deg2rad(mission.launch_site.longitude_deg)
+            if mission.plan.dimensions == 3 else 0.0,
+            "latitude": np.deg2rad(mission.launch_site.latitude_deg)}
     per_phase, histories, nfev = {}, {}, 0
     for i, spec in enumerate(mission.plan.phases):
         ts = f"traj.{spec.name}.timeseries"
@@ -85,19 +114,27 @@ def verify_flight(prob, mission, rtol: float = 1e-10) -> dict:
         rhs = stage_rhs(mission, values, spec.kind == "coast")
         t = _series(prob, f"{ts}.time")
         t0, t1 = float(t[0]), float(t[-1])
-        vertical = spec.kind == "vertical_liftoff"
-        names_here = ("radius", "speed", "mass") if vertical else STATES_2D
+        ode = mission.plan.ode(i)
+        names_here = STATES[ode]
         y0 = np.array([_series(prob, f"{ts}.{s}")[0] for s in names_here])
         y_end = {s: float(_series(prob, f"{ts}.{s}")[-1]) for s in names_here}
-        if vertical:
+        held = {}
+        if ode == "vertical_rise":
             fun = rhs.vertical
+            held = {n: site[n] for n in ("longitude", "latitude") if n in full}
+            held["flight_path_angle"] = VERTICAL
         else:
-            pitch, throttle = _steering(prob, spec, ts, t0, t1 - t0)
-            fun = rhs.planar_steered(pitch, throttle)
+            pitch, throttle, yaw = _steering(prob, spec, ts, t0, t1 - t0)
+            heading = None
+            if ode == "ascent_3d_hold":
+                heading = float(_series(prob, "traj.parameter_vals:launch_azimuth")[0])
+            fun = rhs.steered(ode, pitch, throttle, heading=heading, yaw=yaw)
+        if "heading" in full and "heading" not in names_here:
+            held["heading"] = float(_series(prob, "traj.parameter_vals:launch_azimuth")[0])
         res = solve_ivp(fun, (t0, t1), y0, method="DOP853", rtol=rtol, atol=1e-9,
                         dense_output=False)
         nfev += res.nfev
-        histories[spec.name] = (res.t, res.y)
+        histories[spec.name] = (res.t, Form(full, ode, held).full(res.y))
         per_phase[spec.name] = {s: abs(float(res.y[k, -1]) - y_end[s]) / scale[s]
                                 for k, s in enumerate(names_here)}
     worst = max(max(v.values()) for v in per_phase.values())

@@ -42,6 +42,14 @@ class SphericalEomComp(KernelComponent):
 
     def declare_options(self):
         self.options.declare("planet", types=Planet, default=EARTH, desc="planet constants")
+        self.options.declare("heading_state", types=bool, default=True,
+                             desc="False: the heading is held (an input), its rate is not "
+                                  "declared as a state rate to Dymos")
+
+    def rate_tag(self, var):
+        if var.rate_of == "heading" and not self.options["heading_state"]:
+            return None
+        return var.rate_of
 
     def kernel(self, inputs, derivs):
         return eom3d_spherical.rates(inputs, derivs, self.options["planet"].rotation_rate)
