@@ -165,3 +165,109 @@ def test_collocation_history_without_longitude_anywhere_has_no_downrange():
     fig = plots.make_figure({"rise": h})
     assert "downrange" not in _axes(fig)
     plt.close(fig)
+
+
+def _three_d_problem():
+    """A 3D flight: a vertical rise (radius, speed, mass only), a pitch-over whose heading is
+    a parameter, then a turn with every state; the track crosses 180 deg east."""
+    lon0, lat0 = np.radians(179.9), np.radians(28.5)
+    rise = {"time": [0.0, 5.0, 10.0], "radius": R + np.array([0.0, 50.0, 200.0]),
+            "speed": [0.0, 20.0, 40.0], "mass": [5e5, 4.9e5, 4.8e5]}
+    pitch_over = {"time": [10.0, 15.0, 20.0], "radius": R + np.array([200.0, 400.0, 700.0]),
+                  "longitude": lon0 + np.array([0.0, 1e-6, 4e-6]),
+                  "latitude": lat0 + np.array([0.0, 1e-6, 3e-6]),
+                  "heading": np.radians([45.0] * 3), "speed": [40.0, 60.0, 90.0],
+                  "flight_path_angle": np.radians([90.0, 89.5, 89.0]), "mass": [4.8e5] * 3}
+    lon = np.array([lon0 + 4e-6, lon0 + 1e-3, np.radians(180.3) - 2.0 * np.pi])  # wraps
+    turn = {"time": [20.0, 80.0, 150.0], "radius": R + np.array([700.0, 3e4, 9e4]),
+            "longitude": lon, "latitude": lat0 + np.array([3e-6, 8e-4, 5e-3]),
+            "heading": np.radians([45.0, 46.0, 48.0]), "speed": [90.0, 900.0, 3000.0],
+            "flight_path_angle": np.radians([89.0, 50.0, 20.0]), "mass": [4.8e5, 3e5, 1e5]}
+    phases = {"rise": rise, "pitch_over": pitch_over, "turn": turn}
+    return _Problem(phases), list(phases)
+
+
+def _law_of_cosines_range(lon, lat):
+    """Great-circle angle from the first point, by the spherical law of cosines."""
+    c = (np.sin(lat[0]) * np.sin(lat) + np.cos(lat[0]) * np.cos(lat) * np.cos(lon - lon[0]))
+    return np.arccos(np.clip(c, -1.0, 1.0))
+
+
+def test_3d_collocation_history_fills_the_rise_with_the_next_phase_start():
+    prob, names = _three_d_problem()
+    h = plots.collocation_history(prob, names, planet_radius=R)
+    po = prob.values
+    for name in ("longitude", "latitude", "heading"):
+        first = float(po[f"traj.pitch_over.timeseries.{name}"][0, 0])
+        assert h[name].shape == h["time"].shape
+        np.testing.assert_array_equal(h[name][:3], first)  # the rise: held at the pad
+        np.testing.assert_array_equal(h[name][3:6], po[f"traj.pitch_over.timeseries.{name}"][:, 0])
+    # the downrange is great-circle, not radius * longitude
+    assert h["downrange"][:4] == pytest.approx([0.0] * 4, abs=1e-9)
+    assert np.all(np.diff(h["downrange"]) >= 0.0) and h["downrange"][-1] > 0.0
+
+
+def test_3d_downrange_is_the_great_circle_distance():
+    prob, names = _three_d_problem()
+    h = plots.collocation_history(prob, names, planet_radius=R)
+    # a few points far enough from the start for the law of cosines to be well conditioned
+    for k in (7, 8):
+        expected = R * _law_of_cosines_range(h["longitude"], h["latitude"])[k]
+        assert h["downrange"][k] == pytest.approx(expected, rel=1e-9)
+    # the same from make_figure's own derivation (a history without ``downrange``)
+    lon, lat = np.radians([10.0, 20.0, 40.0]), np.radians([5.0, 30.0, -10.0])
+    hist = {"time": np.array([0.0, 1.0, 2.0]), "altitude": np.array([0.0, 1e5, 2e5]),
+            "longitude": lon, "latitude": lat}
+    fig = plots.make_figure({"h": hist})
+    (line,) = [ln for ln in _axes(fig)["downrange"].lines if ln.get_label() == "h"]
+    np.testing.assert_allclose(line.get_xdata(), R * _law_of_cosines_range(lon, lat) / 1e3,
+                               rtol=1e-9, atol=1e-12)
+    plt.close(fig)
+    np.testing.assert_allclose(plots.ground_range(lon, lat)[1:],
+                               _law_of_cosines_range(lon, lat)[1:], rtol=1e-9)
+
+
+def test_3d_history_has_heading_and_ground_track_panels():
+    prob, names = _three_d_problem()
+    h = plots.collocation_history(prob, names, planet_radius=R)
+    h["events"] = [("pitch-over", 15.0)]
+    fig = plots.make_figure({"collocation": h})
+    axes = _axes(fig)
+    assert list(axes) == ["altitude", "downrange", "ground_track", "speed", "flight_path_angle",
+                          "heading", "mass", "throttle"]
+    (line,) = [ln for ln in axes["heading"].lines if ln.get_label() == "collocation"]
+    assert axes["heading"].get_ylabel() == "heading [deg]"
+    np.testing.assert_allclose(line.get_xdata(), h["time"])
+    np.testing.assert_allclose(line.get_ydata(), np.degrees(h["heading"]))
+    ax = axes["ground_track"]
+    assert (ax.get_xlabel(), ax.get_ylabel()) == ("east longitude [deg]", "latitude [deg]")
+    (track,) = [ln for ln in ax.lines if ln.get_label() == "collocation"]
+    np.testing.assert_allclose(track.get_ydata(), np.degrees(h["latitude"]))
+    # east longitude unwrapped: the last point, past 180 deg, reads 180.3, not -179.7
+    np.testing.assert_allclose(track.get_xdata(), np.degrees(np.unwrap(h["longitude"])))
+    assert track.get_xdata()[-1] == pytest.approx(180.3)
+    (start,) = [ln for ln in ax.lines if ln.get_gid() == plots.START_GID]
+    assert (start.get_xdata()[0], start.get_ydata()[0]) == pytest.approx((179.9, 28.5))
+    (marks,) = [ln for ln in ax.lines if ln.get_gid() == plots.PHASE_BOUNDARY_GID]
+    assert marks.get_ydata() == pytest.approx(np.degrees(h["latitude"][[2, 5]]))
+    assert {t.get_text() for t in ax.texts if t.get_gid() == plots.EVENT_GID} == {"pitch-over"}
+    plt.close(fig)
+
+
+def test_2d_history_has_no_heading_nor_ground_track():
+    fig = plots.make_figure({"2d": _two_phase_history()})
+    assert "heading" not in _axes(fig) and plots.GROUND_TRACK_PANEL not in _axes(fig)
+    plt.close(fig)
+    rise = {"time": [0.0, 10.0], "radius": R + np.array([0.0, 200.0]), "speed": [0.0, 40.0],
+            "mass": [5e5, 4.8e5]}
+    turn = {"time": [10.0, 60.0], "radius": R + np.array([200.0, 2e4]),
+            "longitude": [1e-4, 2e-3], "speed": [40.0, 800.0],
+            "flight_path_angle": np.radians([89.0, 60.0]), "mass": [4.8e5, 3e5]}
+    h = plots.collocation_history(_Problem({"rise": rise, "turn": turn}), ["rise", "turn"],
+                                  planet_radius=R)
+    assert "latitude" not in h and "heading" not in h
+    np.testing.assert_array_equal(h["downrange"], R * h["longitude"])
+    fig = plots.make_figure({"2d": h})
+    assert list(_axes(fig)) == ["altitude", "downrange", "speed", "flight_path_angle", "mass",
+                                "throttle"]
+    plt.close(fig)

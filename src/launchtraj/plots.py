@@ -3,13 +3,17 @@
 A *history* is a dict of 1D arrays keyed by ``time`` and quantity names (SI units, angles in
 rad):
 
-- the quantities of ``TIME_PANELS`` (``altitude``, ``speed``, ``flight_path_angle``, ``pitch``,
-  ``angle_of_attack``, ``mass``, ``thrust``, ``axial_acceleration`` [m/s^2],
-  ``dynamic_pressure``, ``throttle``), each optional;
+- the quantities of ``TIME_PANELS`` (``altitude``, ``speed``, ``flight_path_angle``,
+  ``heading`` (3D, clockwise from north), ``pitch``, ``angle_of_attack``, ``mass``, ``thrust``,
+  ``axial_acceleration`` [m/s^2], ``dynamic_pressure``, ``throttle``), each optional;
 - ``drag`` [N] (optional): without ``axial_acceleration``, the plot computes it as
   (thrust - drag) / mass;
 - ``downrange`` [m], or ``longitude`` [rad] with ``planet_radius`` [m] (downrange = planet
-  radius * longitude): the altitude-against-downrange panel;
+  radius * longitude; with ``latitude`` [rad] too, planet radius * the great-circle angle from
+  the first point, ``ground_range``): the altitude-against-downrange panel;
+- ``longitude`` and ``latitude`` [rad] (3D): the ground-track panel, latitude against east
+  longitude [deg] (unwrapped: a track across 180 deg stays continuous), after the downrange
+  panel, its start marked;
 - ``phase_ends`` (optional): list of phase end times [s]; the boundaries between phases are
   drawn as vertical dotted lines;
 - ``events`` (optional): list of (label, time) or (time, label) pairs, for example
@@ -40,6 +44,7 @@ TIME_PANELS = {
     "altitude": ("altitude [km]", 1e-3),
     "speed": ("relative speed [m/s]", 1.0),
     "flight_path_angle": ("flight-path angle [deg]", DEG),
+    "heading": ("heading [deg]", DEG),
     "pitch": ("pitch [deg]", DEG),
     "angle_of_attack": ("angle of attack [deg]", DEG),
     "mass": ("mass [t]", 1e-3),
@@ -50,11 +55,16 @@ TIME_PANELS = {
 }
 PANELS = TIME_PANELS  # the former name
 DOWNRANGE_PANEL = "downrange"  # altitude [km] against downrange [km], after the altitude panel
+GROUND_TRACK_PANEL = "ground_track"  # latitude [deg] against longitude [deg], after downrange
 
 # Timeseries ``collocation_history`` reads from each phase when the phase has them.
 TIMESERIES = ("altitude", "speed", "flight_path_angle", "pitch", "angle_of_attack", "mass",
               "thrust", "dynamic_pressure", "throttle", "longitude", "axial_acceleration",
-              "drag")
+              "drag", "latitude", "heading")
+
+# Held by a phase without them (the vertical rise, at the launch site, on the launch azimuth):
+# the value at the start of the next phase that has one.
+_HELD_NEXT = ("longitude", "latitude", "heading")
 
 # Values of quantities a phase does not carry: the vertical rise flies at 90 deg; phases
 # without a throttle control burn at full throttle.
@@ -62,6 +72,17 @@ _HELD = {"flight_path_angle": 0.5 * np.pi, "pitch": 0.5 * np.pi, "throttle": 1.0
 
 PHASE_BOUNDARY_GID = "phase_boundary"
 EVENT_GID = "event"
+START_GID = "start"
+
+
+def ground_range(longitude, latitude) -> np.ndarray:
+    """Great-circle angle [rad] from the first point to each point (the haversine form,
+    well conditioned at small angles): the downrange of a 3D flight over a sphere."""
+    longitude, latitude = np.asarray(longitude, dtype=float), np.asarray(latitude, dtype=float)
+    lon0, lat0 = longitude[0], latitude[0]
+    h = np.sin(0.5 * (latitude - lat0)) ** 2 + np.cos(lat0) * np.cos(latitude) * np.sin(
+        0.5 * (longitude - lon0)) ** 2
+    return 2.0 * np.arcsin(np.sqrt(np.clip(h, 0.0, 1.0)))
 
 
 def collocation_history(prob, phases, prefix: str = "traj", planet_radius: float | None = None):
@@ -70,10 +91,12 @@ def collocation_history(prob, phases, prefix: str = "traj", planet_radius: float
     Works on the optimization problem and on the problem ``traj.simulate()`` returns. Each
     phase contributes the ``TIMESERIES`` it has; where a phase lacks one, the value is held
     (flight-path angle and pitch 90 deg, as in a vertical rise; throttle 1; angle of attack
-    pitch - flight-path angle; longitude the value at the start of the next phase that has one,
-    else 0; altitude radius - ``planet_radius``), or NaN. A quantity no phase has is absent.
-    The history also carries ``phase_ends`` (the end time of every phase) and, with
-    ``planet_radius``, ``planet_radius`` and ``downrange``.
+    pitch - flight-path angle; longitude, latitude and heading the value at the start of the
+    next phase that has one, else at the end of the last one before, as the vertical rise sits
+    at the launch site on the launch azimuth; altitude radius - ``planet_radius``), or NaN. A
+    quantity no phase has is absent. The history also carries ``phase_ends`` (the end time of
+    every phase) and, with ``planet_radius``, ``planet_radius`` and ``downrange`` (great-circle
+    when the history has a latitude).
     """
     times, read = [], []
     for phase in phases:
@@ -87,13 +110,15 @@ def collocation_history(prob, phases, prefix: str = "traj", planet_radius: float
                 pass
         read.append(values)
 
-    # longitude of a phase without one: held at the start of the next phase that has one
-    lon_next = 0.0
-    for k in range(len(read) - 1, -1, -1):
-        if "longitude" in read[k]:
-            lon_next = float(read[k]["longitude"][0])
-        else:
-            read[k]["held_longitude"] = lon_next
+    # position and heading of a phase without them: held at the start of the next phase that
+    # has them (else at the end of the last one before)
+    for name in _HELD_NEXT:
+        have = [k for k, r in enumerate(read) if name in r]
+        for k, values in enumerate(read):
+            if name not in values and have:
+                after = [j for j in have if j > k]
+                values["held_" + name] = (float(read[after[0]][name][0]) if after
+                                          else float(read[have[-1]][name][-1]))
 
     out = {"time": np.concatenate(times), "phase_ends": [float(t[-1]) for t in times]}
     for name in TIMESERIES:
@@ -110,7 +135,9 @@ def collocation_history(prob, phases, prefix: str = "traj", planet_radius: float
     if planet_radius is not None:
         out["planet_radius"] = float(planet_radius)
         if "longitude" in out:
-            out["downrange"] = planet_radius * out["longitude"]
+            out["downrange"] = planet_radius * (
+                ground_range(out["longitude"], out["latitude"]) if "latitude" in out
+                else out["longitude"])
     return out
 
 
@@ -124,8 +151,8 @@ def _phase_values(name, time, values, planet_radius):
         return values["pitch"] - values["flight_path_angle"]
     if name == "angle_of_attack" and "flight_path_angle" not in values:
         return np.zeros_like(time)  # vertical rise: pitch = flight-path angle = 90 deg
-    if name == "longitude":
-        return np.full_like(time, values["held_longitude"])
+    if "held_" + name in values:
+        return np.full_like(time, values["held_" + name])
     if name in _HELD and (name == "throttle" or "flight_path_angle" not in values):
         return np.full_like(time, _HELD[name])
     return np.full_like(time, np.nan)
@@ -157,9 +184,27 @@ def _quantity(hist: dict, name: str, planet_radius: float):
         return ((np.asarray(hist["thrust"], dtype=float) - np.asarray(hist["drag"], dtype=float))
                 / np.asarray(hist["mass"], dtype=float))
     if name == DOWNRANGE_PANEL and "longitude" in hist:
-        return hist.get("planet_radius", planet_radius) * np.asarray(hist["longitude"],
-                                                                     dtype=float)
+        lon = np.asarray(hist["longitude"], dtype=float)
+        if "latitude" in hist:
+            lon = ground_range(lon, hist["latitude"])
+        return hist.get("planet_radius", planet_radius) * lon
     return None
+
+
+def _unwrapped(angle) -> np.ndarray:
+    """``angle`` [rad] with its 2 pi jumps removed (NaN entries left in place)."""
+    out = np.array(angle, dtype=float)
+    finite = np.isfinite(out)
+    out[finite] = np.unwrap(out[finite])
+    return out
+
+
+def _ground_track(hist: dict):
+    """(east longitude, latitude) [deg] of ``hist``, the longitude unwrapped; None in 2D."""
+    if "longitude" not in hist or "latitude" not in hist:
+        return None
+    return (_unwrapped(hist["longitude"]) * DEG,
+            np.asarray(hist["latitude"], dtype=float) * DEG)
 
 
 def _events(hist: dict) -> list[tuple[str, float]]:
@@ -202,8 +247,9 @@ def make_figure(histories: dict[str, dict], title: str = "",
 
     ``planet_radius`` [m] turns ``longitude`` into downrange for histories that carry neither
     ``downrange`` nor ``planet_radius``. Each axes' ``gid`` is its panel name (``TIME_PANELS``
-    keys and ``DOWNRANGE_PANEL``); phase-boundary lines and event markers have the gids
-    ``PHASE_BOUNDARY_GID`` and ``EVENT_GID``.
+    keys, ``DOWNRANGE_PANEL`` and ``GROUND_TRACK_PANEL``); phase-boundary lines and event
+    markers have the gids ``PHASE_BOUNDARY_GID`` and ``EVENT_GID``, the start of a ground track
+    ``START_GID``.
     """
     hists = list(histories.items())
     names = []
@@ -214,6 +260,8 @@ def make_figure(histories: dict[str, dict], title: str = "",
                 "altitude" in h and _quantity(h, DOWNRANGE_PANEL, planet_radius) is not None
                 for _, h in hists):
             names.append(DOWNRANGE_PANEL)
+        if name == "altitude" and any(_ground_track(h) is not None for _, h in hists):
+            names.append(GROUND_TRACK_PANEL)
     ncols = 4 if len(names) > 6 else 3
     nrows = max(1, -(-len(names) // ncols))
     fig, grid = plt.subplots(nrows, ncols, figsize=(4.0 * ncols, 3.3 * nrows + 0.6),
@@ -227,7 +275,12 @@ def make_figure(histories: dict[str, dict], title: str = "",
         ax.set_gid(name)
         ax.grid(True, alpha=0.3)
         if name == DOWNRANGE_PANEL:
-            _downrange_panel(ax, hists, planet_radius, styles, colors)
+            _path_panel(ax, hists, styles, colors, _downrange_path(planet_radius),
+                        "downrange [km]", "altitude [km]")
+            continue
+        if name == GROUND_TRACK_PANEL:
+            _path_panel(ax, hists, styles, colors, _ground_track, "east longitude [deg]",
+                        "latitude [deg]", mark_start=True)
             continue
         if time_axes:
             ax.sharex(time_axes[0])
@@ -238,6 +291,8 @@ def make_figure(histories: dict[str, dict], title: str = "",
             values = _quantity(hist, name, planet_radius)
             if values is None:
                 continue
+            if name == "heading":
+                values = _unwrapped(values)  # no 360 deg jump on a track through north
             t = np.asarray(hist["time"], dtype=float)
             y = values * scale
             ys.append(y)
@@ -263,17 +318,30 @@ def make_figure(histories: dict[str, dict], title: str = "",
     return fig
 
 
-def _downrange_panel(ax, hists, planet_radius, styles, colors):
-    """Altitude [km] against downrange [km], phase boundaries and events marked on the path."""
-    for k, (label, hist) in enumerate(hists):
+def _downrange_path(planet_radius):
+    """(downrange, altitude) [km] of a history, or None: the downrange panel's path."""
+    def path(hist):
         x = _quantity(hist, DOWNRANGE_PANEL, planet_radius)
         if x is None or "altitude" not in hist:
+            return None
+        return x * 1e-3, np.asarray(hist["altitude"], dtype=float) * 1e-3
+    return path
+
+
+def _path_panel(ax, hists, styles, colors, path, xlabel, ylabel, mark_start=False):
+    """``path(hist)`` = (x, y) of every history, phase boundaries and events marked on it
+    (and with ``mark_start`` its first point)."""
+    for k, (label, hist) in enumerate(hists):
+        xy = path(hist)
+        if xy is None:
             continue
-        x = x * 1e-3
-        y = np.asarray(hist["altitude"], dtype=float) * 1e-3
+        x, y = xy
         t = np.asarray(hist["time"], dtype=float)
         color = colors[k % len(colors)]
         ax.plot(x, y, styles[k % len(styles)], color=color, label=label, linewidth=1.4)
+        if mark_start:
+            ax.plot(x[:1], y[:1], "s", color=color, markersize=5, linestyle="none",
+                    gid=START_GID)
         tb = np.array(_boundaries(hist))
         if tb.size:
             ax.plot(np.interp(tb, t, x), np.interp(tb, t, y), "o", markerfacecolor="none",
@@ -283,8 +351,8 @@ def _downrange_panel(ax, hists, planet_radius, styles, colors):
             ax.plot([xe], [ye], "v", color=color, markersize=6, gid=EVENT_GID)
             ax.annotate(ev_label, (xe, ye), textcoords="offset points", xytext=(4, 6),
                         fontsize=7, color=color, gid=EVENT_GID)
-    ax.set_xlabel("downrange [km]")
-    ax.set_ylabel("altitude [km]")
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(ylabel)
 
 
 def plot_histories(histories: dict[str, dict], path, title: str = "",
