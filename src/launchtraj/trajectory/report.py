@@ -16,6 +16,7 @@ import numpy as np
 
 from launchtraj import __version__, plots
 from launchtraj.odes.wiring import FULL_STATES
+from launchtraj.plots import ground_range
 
 SUMMARY_NAME, REPORT_NAME, PLOT_NAME, CASES_NAME = ("summary.json", "report.txt",
                                                     "histories.png", "cases.sql")
@@ -77,6 +78,8 @@ def summary(result: dict, mission) -> dict:
         "constraint_violation": result["constraint_violation"],
         "design_variables_at_bounds": desvars_at_bounds(result["prob"]),
         "phases": result["phases"], "drops": result["drops"],
+        "launch_azimuth_deg": (None if result["launch_azimuth"] is None
+                               else math.degrees(result["launch_azimuth"])),
         "verification_max_rel_error": None if ver is None else ver["worst"],
         "verification_per_phase": None if ver is None else ver["per_phase"],
         "num_nodes": result["num_nodes"], "guess": result["guess"]["kind"],
@@ -125,15 +128,6 @@ def history(result: dict, mission) -> dict:
         events.append((what, t))
     hist["events"] = events
     return hist
-
-
-def ground_range(longitude, latitude) -> np.ndarray:
-    """Great-circle angle [rad] from the first point to each point (the haversine form,
-    well conditioned at small angles): the downrange of a 3D flight over a sphere."""
-    lon0, lat0 = longitude[0], latitude[0]
-    h = np.sin(0.5 * (latitude - lat0)) ** 2 + np.cos(lat0) * np.cos(latitude) * np.sin(
-        0.5 * (longitude - lon0)) ** 2
-    return 2.0 * np.arcsin(np.sqrt(np.clip(h, 0.0, 1.0)))
 
 
 def reintegration_history(result: dict, mission) -> dict | None:
