@@ -91,12 +91,10 @@ def _clear_outputs(out: Path) -> None:
 
 def _solve_collocation(mf, out: Path, record: bool, plot: bool, quiet: bool) -> dict:
     from launchtraj.trajectory import report
-    from launchtraj.trajectory.solve import solve
+    from launchtraj.trajectory.solve import solve_file
 
-    st = mf.solver
-    res = solve(mf.mission, st.transcription, st.order, st.segments_factor, st.optimizer,
-                st.driver_options(), recorder=out / report.CASES_NAME if record else None,
-                print_level=0 if quiet else 5, verify=st.verify)
+    res = solve_file(mf, recorder=out / report.CASES_NAME if record else None,
+                     print_level=0 if quiet else 5)
     return report.write(res, mf.mission, out, plot=plot)
 
 

@@ -117,6 +117,23 @@ def seed_tsto(payload_mass_kg: float = 10.0e3, **changes) -> Mission:
     return Mission.model_validate(data)
 
 
+def seed_tsto_3d(latitude_deg: float = 28.5, inclination_deg: float | None = 51.6,
+                 gravity: str = "point_mass", **changes) -> Mission:
+    """``seed_tsto`` in 3D (``plan.dimensions = 3``) from a site at ``latitude_deg`` into the
+    200 km circular orbit inclined at ``inclination_deg`` (None: due east, the inclination is
+    what the launch gives), with ``gravity`` 'point_mass' or 'j2'."""
+    target = {"kind": "circular", "altitude_m": 200.0e3}
+    if inclination_deg is not None:
+        target["inclination_deg"] = inclination_deg
+    data = {"name": "tsto_seed_3d", "launch_site": {"latitude_deg": latitude_deg},
+            "target": target, "environment": {"gravity": gravity},
+            "plan": {"dimensions": 3,
+                     "phases": guidance_phases("first", "burnout", upper_stage="second",
+                                               grid=TSTO_GRID)}}
+    data.update(changes)
+    return seed_tsto(**data)
+
+
 P1_ENVIRONMENT = {"planet": {"mu_m3_s2": 3.986004e14, "radius_m": 6378.135e3,
                              "rotation_rate_rad_s": 7.2921159e-5, "j2": 0.0},
                   "atmosphere": {"model": "exponential_b"},

@@ -21,6 +21,10 @@ VEHICLE_PARAMETERS = {"isp": "s", "mass_flow_max": "kg/s", "nozzle_exit_area": "
                       "engine_count": None, "reference_area": "m**2",
                       "drag_coefficient_scale": None}
 
+LATITUDE_LIMIT = np.deg2rad(88.0)
+"""Bound on the latitude state [rad]: the spherical EOM are singular at the poles (lon' and
+psi' scale with 1 / cos(lat)), so no iterate may reach them."""
+
 # Smallest state spans used for scaling: below these a phase's change is noise, and a span of
 # zero (a state that stays constant in the estimate) must not give an infinite scaler.
 _MIN_SPAN = {"radius": 100.0, "longitude": 1.0e-3, "latitude": 1.0e-3, "speed": 10.0,
@@ -103,9 +107,11 @@ def add_states(phase: dm.Phase, names, estimate: PhaseEstimate, planet: Planet =
     """Add the states with units, rate sources (ODE-tagged) and scaling from the estimate."""
     for name in names:
         kwargs = state_scaling(name, estimate, planet)
-        lower = {"radius": planet.radius - 1.0, "mass": 1.0, "speed": 0.0}.get(name)
+        lower = {"radius": planet.radius - 1.0, "mass": 1.0, "speed": 0.0,
+                 "latitude": -LATITUDE_LIMIT}.get(name)
+        upper = LATITUDE_LIMIT if name == "latitude" else None
         phase.add_state(name, units=STATE_UNITS[name], rate_source=f"{name}_rate"
-                        if name != "mass" else "mass_rate", lower=lower,
+                        if name != "mass" else "mass_rate", lower=lower, upper=upper,
                         **kwargs)
 
 
@@ -124,7 +130,8 @@ def add_flight_ode(phase: dm.Phase, ode: str, ode_kwargs: dict, estimate: PhaseE
     phase.options["ode_init_kwargs"] = kwargs
     if ode == "ascent_3d_hold":
         phase.add_parameter("heading", val=estimate.parameters.get("heading", 0.5 * np.pi),
-                            units="rad", opt=False, static_target=False, targets=["heading"])
+                            units="rad", opt=False, static_target=False, targets=["heading"],
+                            include_timeseries=True)
     return STATES[ode]
 
 

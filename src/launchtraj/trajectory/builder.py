@@ -265,14 +265,20 @@ def _insertion(phase, mission, end):
     velocity (the relative flight-path angle is zero exactly when the inertial one is: the
     planet's rotation adds a horizontal velocity). In 2D the speed is the relative one (the
     plane is the equator's), in 3D the inertial speed (``physics.insertion``), and at the end
-    on the target the inclination (its cosine, smooth at 0 and 180 deg) when one is set."""
+    on the target the inclination (its cosine, smooth at 0 and 180 deg) when one is set.
+
+    With J2 the insertion into a transfer orbit leaves the speed free: the osculating
+    point-mass apogee of the insertion is not where the J2 coast reaches its apoapsis (they
+    differ by kilometres), so pinning both would leave the circularization at the target an
+    impossible radius; the final orbit's conditions then set the transfer's apogee."""
     target = final_target(mission) if end == "orbit" else mission.target
     ins = target.insertion(mission.planet)
     speed = "speed" if mission.plan.dimensions == 2 else "inertial_speed"
     phase.add_boundary_constraint("radius", loc="final", equals=ins["radius"], units="m",
                                   ref=1.0e3)
-    phase.add_boundary_constraint(speed, loc="final", equals=ins[speed], units="m/s",
-                                  ref=10.0)
+    if end == "orbit" or mission.environment.gravity == "point_mass":
+        phase.add_boundary_constraint(speed, loc="final", equals=ins[speed], units="m/s",
+                                      ref=10.0)
     phase.add_boundary_constraint("flight_path_angle", loc="final", equals=0.0, units="rad",
                                   ref=1.0e-2)
     if end == "orbit" and mission.plan.dimensions == 3 and \

@@ -167,10 +167,32 @@ def solve(mission, transcription="radau", order: int = 3, segments_factor: float
                         "reason": getattr(drv, "totals_reason", None),
                         "colors": getattr(drv, "num_colors", None)},
         "guess": prob.guess_info, "verification": None, "prob": prob, "group": group,
+        "launch_azimuth": _launch_azimuth(prob, mission, phases),
     }
     if verify and success:
         out["verification"] = verification.verify_flight(prob, mission)
     return out
+
+
+def _launch_azimuth(prob, mission, phases):
+    """The launch azimuth flown [rad]: the held one (``launch_azimuth``), else the first
+    heading state's start; None in 2D."""
+    if mission.plan.dimensions == 2:
+        return None
+    if any(mission.plan.ode(i) == "ascent_3d_hold" for i in range(len(mission.plan.phases))):
+        return _val(prob, "traj.parameter_vals:launch_azimuth")
+    return next(p["heading_start"] for p in phases.values() if "heading_start" in p)
+
+
+def solve_file(mission_file, segments_factor: float = 1.0, recorder=None,
+               print_level: int = 0) -> dict:
+    """``solve`` a loaded mission file (``mission.files.MissionFile``) with its own solver
+    settings (transcription, order, grid factor times ``segments_factor``, optimizer and its
+    options, verification): what ``launchtraj solve`` runs."""
+    st = mission_file.solver
+    return solve(mission_file.mission, st.transcription, st.order,
+                 st.segments_factor * segments_factor, st.optimizer, st.driver_options(),
+                 recorder=recorder, print_level=print_level, verify=st.verify)
 
 
 def _final_errors(prob, mission, final, t_end):

@@ -7,8 +7,9 @@ and the vehicle quantities the model has. The right-hand sides are the kernel on
 ``shooting.rhs`` (no OpenMDAO ``run_model`` per call: Dymos ``simulate()`` cost 20 s of a 26 s
 seed solve this way), the same equations the components wrap. Mismatches at each phase end are
 relative to the state's change over the ascent (radius: the target altitude; speed: the
-insertion speed; flight-path angle: 90 deg; mass: the propellant burned; longitude: its final
-value), so a state near zero is not divided by zero.
+insertion speed; flight-path angle: 90 deg; mass: the propellant burned; longitude: its
+change from the site over the flight; latitude: its change from the site, at least 1e-3 rad;
+heading: 90 deg), so a state near zero is not divided by zero.
 """
 
 from __future__ import annotations
@@ -92,11 +93,13 @@ def verify_flight(prob, mission, rtol: float = 1e-10) -> dict:
     last = f"traj.{names[-1]}.timeseries"
     m0 = float(_series(prob, f"traj.{names[0]}.timeseries.mass")[0])
     m_f = float(_series(prob, f"{last}.mass")[-1])
-    lon = _series(prob, f"{last}.longitude")
+    lon_f = float(_series(prob, f"{last}.longitude")[-1])
     ins = target.insertion(mission.planet)
+    lon_0 = np.deg2rad(mission.launch_site.longitude_deg) if mission.plan.dimensions == 3 \
+        else 0.0
     scale = {"radius": target.apogee_altitude, "speed": ins["speed"],
              "flight_path_angle": 0.5 * np.pi, "heading": 0.5 * np.pi,
-             "mass": max(m0 - m_f, 1.0), "longitude": max(abs(lon[-1] - lon[0]), 1e-6)}
+             "mass": max(m0 - m_f, 1.0), "longitude": max(abs(lon_f - lon_0), 1e-6)}
     if mission.plan.dimensions == 3:
         lat = _series(prob, f"{last}.latitude")
         scale["latitude"] = max(abs(lat[-1] - np.deg2rad(mission.launch_site.latitude_deg)),
