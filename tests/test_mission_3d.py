@@ -20,7 +20,13 @@ from missions import quiet, series, solve_cache
 
 from launchtraj.mission import Mission
 from launchtraj.mission.orbits import launch_azimuth
-from launchtraj.mission.presets import SEED_TSTO_STAGES, seed_tsto, seed_tsto_3d
+from launchtraj.mission.checks import warnings as mission_warnings
+from launchtraj.mission.presets import (
+    SEED_TSTO_STAGES,
+    guidance_phases,
+    seed_tsto,
+    seed_tsto_3d,
+)
 
 PARTIALS_CASES = []  # no components here (tests/test_inertial_velocity.py, test_eom.py)
 
@@ -36,12 +42,23 @@ def _fixed_loads(gravity_model):
                         vehicle={"stages": stages, "payload_mass_kg": 10.0e3})
 
 
+def _upper_free(inclination_deg, yaw):
+    """The inclined TSTO with a free-control upper stage (``yaw`` 'plane' or 'free')."""
+    phases = guidance_phases("first", "burnout", upper_stage="second")[:4]
+    phases.append({"name": "upper", "kind": "free_control", "stage": "second", "end": "orbit",
+                   "segments": 20, "yaw": yaw})
+    return seed_tsto_3d(inclination_deg=inclination_deg,
+                        plan={"dimensions": 3, "phases": phases})
+
+
 MISSIONS = {
     "planar": seed_tsto,
     "equatorial_3d": lambda: seed_tsto_3d(latitude_deg=0.0, inclination_deg=None),
     "inclined": seed_tsto_3d,
     "payload_point_mass": lambda: _fixed_loads("point_mass"),
     "payload_j2": lambda: _fixed_loads("j2"),
+    "due_east": lambda: _upper_free(None, "plane"),
+    "dogleg": lambda: _upper_free(26.0, "free"),
 }
 
 
@@ -92,7 +109,7 @@ def _inertial_orbit(r, lon, lat, v, gam, psi, t, mu, w):
     return inc, a * (1.0 - e), a * (1.0 + e)
 
 
-@pytest.mark.parametrize("name", ["inclined", "payload_j2"])
+@pytest.mark.parametrize("name", ["inclined", "payload_j2", "dogleg"])
 def test_orbit_reached_is_the_inclined_target(solved, name):
     mission, res = solved(name)
     f = res["final"]
@@ -152,7 +169,20 @@ def test_j2_payload_change_is_the_perturbation_estimate(solved):
     assert solved_change == pytest.approx(estimate, rel=0.03)
 
 
-@pytest.mark.parametrize("name", ["equatorial_3d", "inclined", "payload_j2"])
+def test_dogleg_reaches_below_the_latitude_at_a_cost(solved):
+    """26 deg from 28.5 deg N with the upper stage's thrust azimuth free: the plane turns by
+    2.5 deg. Measured 2026-12-16: 212 313 kg against 192 750 kg due east (28.53 deg), +10.1 %;
+    `check` warns with the plane change's bound, 2 v sin(di / 2) = 342 m/s."""
+    mission, dog = solved("dogleg")
+    _, east = solved("due_east")
+    assert 27.5 < east["orbit"]["inclination_deg"] < 29.5  # due east: about the latitude
+    cost = dog["objective"][1] / east["objective"][1] - 1.0
+    assert 0.03 < cost < 0.25, cost
+    text = " ".join(mission_warnings(mission))
+    assert "dogleg" in text and "2.50 deg" in text
+
+
+@pytest.mark.parametrize("name", ["equatorial_3d", "inclined", "payload_j2", "dogleg"])
 def test_reintegration_matches_every_phase_end(solved, name):
     _, res = solved(name)
     ver = res["verification"]

@@ -239,6 +239,23 @@ def reachable(m) -> None:
             f"{have / 1e3:.2f} km/s at its largest flyable propellant loads{more}")
 
 
+def _dogleg(m) -> list[str]:
+    """The cost of a target inclination below the site latitude, flown with free yaw: the
+    plane turns by at least lat - i, which at the orbital speed v costs 2 v sin(di / 2)."""
+    inc, lat = m.target.inclination_deg, abs(m.launch_site.latitude_deg)
+    if m.plan.dimensions != 3 or inc is None:
+        return []
+    turn = max(lat - inc, inc - (180.0 - lat), 0.0)
+    if turn <= 0.0:
+        return []
+    v = m.target.insertion(m.planet)["inertial_speed"]
+    dv = 2.0 * v * math.sin(math.radians(turn) / 2.0)
+    return [f"target.inclination_deg: {inc:g} deg from latitude {m.launch_site.latitude_deg:g} "
+            f"deg is a dogleg (yaw = 'free'): the orbit plane turns by at least {turn:.2f} deg, "
+            f"up to {dv:.0f} m/s of delta-v if turned at the orbital speed (less, turned "
+            "earlier in the ascent)"]
+
+
 def warnings(m) -> list[str]:
     """What is legal but likely to fail, one message each (``launchtraj check`` prints them).
 
@@ -253,6 +270,7 @@ def warnings(m) -> list[str]:
         out.append(f"plan.branches: {[b.name for b in m.plan.branches]} are represented but "
                    "not flown yet (stage recovery is a later step): `launchtraj solve` "
                    "rejects the mission; remove them to fly the ascent")
+    out += _dogleg(m)
     flight = guess_flight(m)
     if flight.failure:
         out.append(
