@@ -1,7 +1,8 @@
-"""examples/tsto_3d (Cape Canaveral to 400 km at 51.6 deg, through the CLI) and examples/tsto_sso
-(Kourou to a 700 km sun-synchronous orbit with a coast and a second burn, through its Python
-script); both scripts call the same ``trajectory.solve.solve_file`` the CLI runs, so each
-example is solved once here (about 40 s and 110 s on 2 shared cores).
+"""examples/tsto_3d (Cape Canaveral to 400 km at 51.6 deg, through the CLI and through its
+script, the same payload) and examples/tsto_sso (Kourou to a 700 km sun-synchronous orbit with a
+coast and a second burn, through its script, which is tsto_3d.py's on its own file); the
+scripts call the same ``trajectory.solve.solve_file`` the CLI runs (about 8 s per tsto_3d
+solve and 13 s for tsto_sso on 2 shared cores).
 
 Checked against references computed here: the orbit reached (inclination, perigee, apogee) by
 an inertial velocity and angular momentum written in tests/test_mission_3d.py; the launch
@@ -104,3 +105,13 @@ def test_tsto_3d_azimuth_is_near_the_estimate(three_d):
     assert 41.0 < estimate < 44.0
     assert abs(s["launch_azimuth_deg"] - estimate) < 1.5
     assert "heading_end" not in s["phases"]["pitch_over"]  # held: a parameter, not a state
+
+
+def test_tsto_3d_python_script_matches_the_cli(three_d, tmp_path):
+    """examples/tsto_3d/tsto_3d.py solves what `launchtraj solve` solves: the same payload."""
+    _, s_cli, _, _ = three_d
+    script = EXAMPLES / "tsto_3d" / "tsto_3d.py"
+    s = runpy.run_path(str(script))["main"](out=tmp_path)
+    assert s["converged"]
+    assert s["payload_mass_kg"] == pytest.approx(s_cli["payload_mass_kg"], rel=1e-9)
+    assert set(s["phase_ends"]) == set(s_cli["phases"])

@@ -259,3 +259,15 @@ def test_elements_target_is_its_perigee_apogee_orbit():
     assert m.target.apogee_altitude == pytest.approx(6778135.0 * 1.01 - m.planet.radius)
     data = m.model_dump(exclude_unset=True)
     assert Mission.model_validate(data).target == m.target
+
+
+def test_single_shooting_refuses_a_3d_mission():
+    from launchtraj.mission.presets import seed_ssto
+    from launchtraj.shooting.solve import problems
+
+    data = seed_ssto().model_dump(exclude_unset=True)
+    data["plan"]["dimensions"] = 3
+    m = Mission.model_validate(data)
+    where = dict(problems(m))
+    assert "plan.dimensions" in where and "collocation" in where["plan.dimensions"]
+    assert "plan.dimensions" not in dict(problems(seed_ssto()))

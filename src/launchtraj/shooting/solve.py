@@ -80,6 +80,9 @@ def problems(mission) -> list[tuple[str, str]]:
                         f"{k} (end {e})" for k, e in SEED_PLAN) + "); this mission has "
                     + "; ".join(what) + ": use method = 'collocation'"))
         return out
+    if plan.dimensions == 3:
+        out.append(("plan.dimensions", "single shooting flies the seed's planar equations "
+                    "(seed eq 6.1-6.4); a 3D mission needs method = 'collocation'"))
     if mission.vehicle.fairing is not None:
         out.append(("vehicle.fairing", "single shooting has no fairing jettison (no phase ends "
                     "with end = 'fairing'): remove the fairing or use method = 'collocation'"))
