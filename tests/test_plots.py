@@ -207,24 +207,34 @@ def test_3d_collocation_history_fills_the_rise_with_the_next_phase_start():
     assert np.all(np.diff(h["downrange"]) >= 0.0) and h["downrange"][-1] > 0.0
 
 
-def test_3d_downrange_is_the_great_circle_distance():
+def _along_track(lon, lat):
+    """Sum of the law-of-cosines great-circle angles between consecutive points."""
+    steps = [_law_of_cosines_range(lon[k:k + 2], lat[k:k + 2])[1] for k in range(lon.size - 1)]
+    return np.concatenate([[0.0], np.cumsum(steps)])
+
+
+def test_3d_downrange_is_the_ground_distance_flown():
+    """Downrange of a 3D history: the great-circle arcs between consecutive points, summed
+    (law of cosines here, haversine in plots.ground_range); on a great circle from the start
+    it equals the distance from the start."""
     prob, names = _three_d_problem()
     h = plots.collocation_history(prob, names, planet_radius=R)
-    # a few points far enough from the start for the law of cosines to be well conditioned
-    for k in (7, 8):
-        expected = R * _law_of_cosines_range(h["longitude"], h["latitude"])[k]
-        assert h["downrange"][k] == pytest.approx(expected, rel=1e-9)
+    k = slice(6, None)  # arcs long enough for the law of cosines to be well conditioned
+    lon, lat = h["longitude"], h["latitude"]
+    expected = R * _along_track(lon, lat)
+    np.testing.assert_allclose(np.diff(h["downrange"][k]), np.diff(expected[k]), rtol=1e-6)
     # the same from make_figure's own derivation (a history without ``downrange``)
     lon, lat = np.radians([10.0, 20.0, 40.0]), np.radians([5.0, 30.0, -10.0])
     hist = {"time": np.array([0.0, 1.0, 2.0]), "altitude": np.array([0.0, 1e5, 2e5]),
             "longitude": lon, "latitude": lat}
     fig = plots.make_figure({"h": hist})
     (line,) = [ln for ln in _axes(fig)["downrange"].lines if ln.get_label() == "h"]
-    np.testing.assert_allclose(line.get_xdata(), R * _law_of_cosines_range(lon, lat) / 1e3,
+    np.testing.assert_allclose(line.get_xdata(), R * _along_track(lon, lat) / 1e3,
                                rtol=1e-9, atol=1e-12)
     plt.close(fig)
-    np.testing.assert_allclose(plots.ground_range(lon, lat)[1:],
-                               _law_of_cosines_range(lon, lat)[1:], rtol=1e-9)
+    # along the equator (a great circle) it is the distance from the start, R * longitude
+    eq = np.radians([0.0, 30.0, 60.0, 90.0])
+    np.testing.assert_allclose(plots.ground_range(eq, 0.0 * eq), eq, rtol=1e-12)
 
 
 def test_3d_history_has_heading_and_ground_track_panels():

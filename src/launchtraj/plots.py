@@ -76,13 +76,15 @@ START_GID = "start"
 
 
 def ground_range(longitude, latitude) -> np.ndarray:
-    """Great-circle angle [rad] from the first point to each point (the haversine form,
-    well conditioned at small angles): the downrange of a 3D flight over a sphere."""
+    """Ground distance flown [rad of arc]: the great-circle angles between consecutive points
+    (the haversine form, well conditioned at small angles), summed from the first point. The
+    downrange of a 3D flight over a sphere (a half-orbit coast keeps growing past 180 deg of
+    arc, where the distance from the start would turn back)."""
     longitude, latitude = np.asarray(longitude, dtype=float), np.asarray(latitude, dtype=float)
-    lon0, lat0 = longitude[0], latitude[0]
-    h = np.sin(0.5 * (latitude - lat0)) ** 2 + np.cos(lat0) * np.cos(latitude) * np.sin(
-        0.5 * (longitude - lon0)) ** 2
-    return 2.0 * np.arcsin(np.sqrt(np.clip(h, 0.0, 1.0)))
+    h = np.sin(0.5 * np.diff(latitude)) ** 2 + np.cos(latitude[:-1]) * np.cos(
+        latitude[1:]) * np.sin(0.5 * np.diff(longitude)) ** 2
+    steps = 2.0 * np.arcsin(np.sqrt(np.clip(h, 0.0, 1.0)))
+    return np.concatenate([[0.0], np.cumsum(steps)])
 
 
 def collocation_history(prob, phases, prefix: str = "traj", planet_radius: float | None = None):

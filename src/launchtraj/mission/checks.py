@@ -116,9 +116,9 @@ def _three_d(m) -> None:
 
 
 def start_and_site(m) -> None:
-    """The planar model's site is on the equator at sea level; a pad start begins with the
-    vertical lift-off, an in-flight start with a 2D phase."""
-    site = m.launch_site
+    """The planar model's site is on the equator at sea level (``_planar_only``), a 3D target
+    inclination reachable from the site (``_three_d``); a pad start begins with the vertical
+    lift-off, an in-flight start with a flight phase."""
     if m.plan.dimensions == 2:
         _planar_only(m)
     else:

@@ -23,8 +23,8 @@ from launchtraj.components.aerodynamics.dynamic_pressure import DynamicPressureC
 from launchtraj.components.atmosphere.exponential import ExponentialAtmosphereComp
 from launchtraj.components.atmosphere.mach import MachNumberComp
 from launchtraj.components.atmosphere.standard import StandardAtmosphereComp
-from launchtraj.components.eom.altitude import AltitudeComp
 from launchtraj.components.eom.alpha_bank_steering import AlphaBankSteeringComp
+from launchtraj.components.eom.altitude import AltitudeComp
 from launchtraj.components.eom.eom2d import Eom2DComp
 from launchtraj.components.eom.heading_hold_steering import HeadingHoldSteeringComp
 from launchtraj.components.eom.pitch_yaw_steering import PitchYawSteeringComp

@@ -25,8 +25,8 @@ from launchtraj.odes.vertical_rise import VerticalRiseODE
 from launchtraj.phases.common import (
     STATES_VERTICAL,
     PhaseEstimate,
-    add_flight_timeseries,
     add_flight_ode,
+    add_flight_timeseries,
     add_states,
     add_vehicle_parameters,
     make_transcription,

@@ -8,7 +8,6 @@ import dymos as dm
 import numpy as np
 
 from launchtraj.constants import EARTH, Planet
-
 from launchtraj.odes.ascent_2d import Ascent2DODE
 from launchtraj.odes.ascent_3d import Ascent3DODE
 from launchtraj.odes.wiring import STATE_UNITS, STATES

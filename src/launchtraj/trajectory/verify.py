@@ -23,6 +23,7 @@ from launchtraj.physics import frames, orbit
 from launchtraj.shooting.flight import VERTICAL, Form, stage_rhs
 from launchtraj.shooting.rhs import PitchLaw
 
+
 def planar_orbit(final: dict, planet) -> dict:
     """Osculating orbit of a final 2D state (``physics.orbit.planar``): perigee and apogee
     altitude [m], eccentricity, semi-major axis [m]."""
