@@ -29,7 +29,7 @@ SUMMARY_KEYS = (
     "mission", "converged", "status", "message", "iterations", "wall_time_s", "objective",
     "gross_liftoff_mass_kg", "payload_mass_kg", "propellant_kg", "final", "final_errors",
     "orbit", "max_dynamic_pressure_pa", "max_axial_acceleration_g", "max_q_alpha_pa_deg",
-    "constraint_violation", "design_variables_at_bounds", "phases", "drops",
+    "constraint_violation", "design_variables_at_bounds", "launch_azimuth_deg", "phases", "drops",
     "verification_max_rel_error", "verification_per_phase", "num_nodes", "guess", "derivatives",
     "files")
 """Keys of every summary.json (collocation, ``trajectory.report.summary``; single shooting has

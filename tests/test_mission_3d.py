@@ -75,7 +75,7 @@ def test_converges(solved, name):
 
 def test_equatorial_3d_is_the_planar_optimum(solved):
     """Same grid, same guess: the 3D form's objective within 1e-6 of the 2D one (measured
-    2.9e-9: 190 697.0922 vs 190 697.0917 kg), and the same final state: the constrained
+    6e-10: 190 697.0918 vs 190 697.0917 kg), and the same final state: the constrained
     ones to 1e-6, the free final longitude to 1e-5 (measured 1.6e-6, 1.3 m of downrange: two
     IPOPT runs stopping at the tolerance 1e-6 on a flat direction)."""
     _, flat = solved("planar")
@@ -171,7 +171,7 @@ def test_j2_payload_change_is_the_perturbation_estimate(solved):
 
 def test_dogleg_reaches_below_the_latitude_at_a_cost(solved):
     """26 deg from 28.5 deg N with the upper stage's thrust azimuth free: the plane turns by
-    2.5 deg. Measured 2026-12-16: 212 313 kg against 192 750 kg due east (28.53 deg), +10.1 %;
+    2.5 deg. Measured 2026-12-16: 210 700 kg against 192 750 kg due east (28.53 deg), +9.3 %;
     `check` warns with the plane change's bound, 2 v sin(di / 2) = 342 m/s."""
     mission, dog = solved("dogleg")
     _, east = solved("due_east")
@@ -259,6 +259,23 @@ def test_elements_target_is_its_perigee_apogee_orbit():
     assert m.target.apogee_altitude == pytest.approx(6778135.0 * 1.01 - m.planet.radius)
     data = m.model_dump(exclude_unset=True)
     assert Mission.model_validate(data).target == m.target
+
+
+def test_three_d_site_and_direction_keys_are_checked():
+    msg = _error(launch_site={"latitude_deg": 28.5, "launch_direction": "southerly"},
+                 inclination_deg=None)
+    assert "launch_site.launch_direction" in msg and "not set" in msg
+    with pytest.raises(ValueError) as info:
+        quiet(seed_tsto, launch_site={"longitude_deg": -80.6})
+    assert "launch_site.longitude_deg" in str(info.value)
+    with pytest.raises(ValueError) as info:
+        quiet(seed_tsto_3d, launch_site={"latitude_deg": 86.0})
+    assert "latitude_deg" in str(info.value) and "85" in str(info.value)
+    phases = guidance_phases("first", "burnout", upper_stage="second")
+    phases[3]["yaw"] = "free"  # a gravity turn has no yaw control
+    with pytest.raises(ValueError) as info:
+        quiet(seed_tsto_3d, plan={"dimensions": 3, "phases": phases})
+    assert "yaw" in str(info.value)
 
 
 def test_single_shooting_refuses_a_3d_mission():

@@ -81,6 +81,12 @@ def _planar_only(m) -> None:
         raise ValueError("launch_site: the planar (plan.dimensions = 2) model flies from the "
                          "equator at sea level: latitude_deg and altitude_m must be 0 (or "
                          "plan.dimensions = 3)")
+    if site.longitude_deg != 0.0:
+        raise ValueError(f"launch_site.longitude_deg: {site.longitude_deg:g} deg needs "
+                         "plan.dimensions = 3 (the planar model's longitude starts at 0)")
+    if "launch_direction" in site.model_fields_set:
+        raise ValueError("launch_site.launch_direction needs plan.dimensions = 3 and "
+                         "target.inclination_deg (the planar model flies due east)")
     if target.inclination_deg not in (None, 0.0):
         raise ValueError(f"target.inclination_deg: {target.inclination_deg:g} deg needs "
                          "plan.dimensions = 3 (the planar model flies the equator, 0 deg)")
@@ -98,6 +104,10 @@ def _three_d(m) -> None:
     site, target = m.launch_site, m.target
     inc = target.inclination_deg
     if inc is None:
+        if "launch_direction" in site.model_fields_set:
+            raise ValueError("launch_site.launch_direction chooses between the two azimuths "
+                             "to target.inclination_deg, which is not set (the launch goes "
+                             "due east, or at launch_azimuth_deg)")
         return
     dogleg = any(p.yaw == "free" for p in m.plan.phases)
     if site.launch_azimuth_deg is not None and not dogleg:
@@ -253,7 +263,8 @@ def _dogleg(m) -> list[str]:
     return [f"target.inclination_deg: {inc:g} deg from latitude {m.launch_site.latitude_deg:g} "
             f"deg is a dogleg (yaw = 'free'): the orbit plane turns by at least {turn:.2f} deg, "
             f"up to {dv:.0f} m/s of delta-v if turned at the orbital speed (less, turned "
-            "earlier in the ascent)"]
+            "earlier in the ascent); turns of more than a few degrees are fragile from the "
+            "automatic guess (docs/flight_3d.md, dogleg)"]
 
 
 def warnings(m) -> list[str]:

@@ -177,10 +177,14 @@ class Plan(Section):
             if p.end == "orbit" and i != len(self.phases) - 1:
                 raise ValueError(f"phases.{i}: end = 'orbit' is the last ascent phase's end")
         for i, p in enumerate(self.phases):
-            if p.yaw == "free" and (self.dimensions == 2 or self.ode(i) != "ascent_3d"):
-                raise ValueError(f"phases.{i}: yaw = 'free' needs plan.dimensions = 3 and a "
-                                 "phase that does not start vertical (after the lift-off the "
-                                 "thrust holds the launch azimuth)")
+            if p.yaw != "free":
+                continue
+            if self.dimensions == 2:
+                raise ValueError(f"phases.{i}.yaw: 'free' needs plan.dimensions = 3")
+            if self.ode(i) != "ascent_3d":
+                raise ValueError(f"phases.{i}.yaw: 'free' cannot start vertical (right after "
+                                 "the lift-off the thrust holds the launch azimuth): put it on "
+                                 "a later free_control phase")
         if self.phases[-1].end != "orbit":
             raise ValueError(f"the last ascent phase ({self.phases[-1].name!r}) must end on "
                              "the target: end = 'orbit'")

@@ -17,8 +17,9 @@ class LaunchSite(Section):
     """The pad. The planar (2D) model flies over the equator due east; in 3D the site is
     anywhere and the launch azimuth comes from the target's inclination or is given."""
 
-    latitude_deg: float = Field(0.0, ge=-89.0, le=89.0, description=(
-        "geocentric latitude (the spherical equations are singular at the poles)"))
+    latitude_deg: float = Field(0.0, ge=-85.0, le=85.0, description=(
+        "geocentric latitude (the spherical equations are singular at the poles: the flight's "
+        "latitude is bounded at 88 deg)"))
     longitude_deg: float = Field(0.0, ge=-180.0, le=360.0, description="east longitude")
     altitude_m: float = Field(0.0, ge=0.0, le=5.0e3, description=(
         "pad altitude above the reference sphere"))
@@ -76,9 +77,12 @@ class Target(Section):
     def _complete(self):
         elements = ("semi_major_axis_m", "eccentricity")
         if self.kind == "elements":
-            if self.altitude_m is not None or self.semi_major_axis_m is None or \
-                    self.eccentricity is None:
-                raise ValueError("kind = 'elements' takes semi_major_axis_m and eccentricity")
+            missing = [k for k in elements if getattr(self, k) is None]
+            if missing:
+                raise ValueError(f"kind = 'elements' needs {missing}")
+            if self.altitude_m is not None:
+                raise ValueError("kind = 'elements' takes semi_major_axis_m and eccentricity, "
+                                 "not altitude_m")
             if self.circularization != "none":
                 raise ValueError("circularization applies to perigee_apogee targets")
             if self.perigee_altitude_m is None:  # a Target alone: the mission fills them in

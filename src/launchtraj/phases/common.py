@@ -25,8 +25,12 @@ LATITUDE_LIMIT = np.deg2rad(88.0)
 psi' scale with 1 / cos(lat)), so no iterate may reach them."""
 
 # Smallest state spans used for scaling: below these a phase's change is noise, and a span of
-# zero (a state that stays constant in the estimate) must not give an infinite scaler.
-_MIN_SPAN = {"radius": 100.0, "longitude": 1.0e-3, "latitude": 1.0e-3, "speed": 10.0,
+# zero (a state that stays constant in the estimate) must not give an infinite scaler. Latitude
+# (3D) changes little in many phases, none at all due east over the equator: with a span of
+# 1e-3 rad the equatorial 3D TSTO took 119 IPOPT iterations at 312 nodes, with 0.05 rad 40 (the
+# 2D form: 51); measured over 5 spans of latitude and heading on four 3D missions
+# (benchmarks/RESULTS.md), 0.05 / 0.05 rad gave the fewest iterations in all.
+_MIN_SPAN = {"radius": 100.0, "longitude": 1.0e-3, "latitude": 0.05, "speed": 10.0,
              "flight_path_angle": 0.05, "heading": 0.05, "mass": 1.0e3}
 
 

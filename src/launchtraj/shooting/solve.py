@@ -64,6 +64,9 @@ def problems(mission) -> list[tuple[str, str]]:
     plan = mission.plan
     flown = [(p.kind, p.end) for p in plan.phases]
     out = []
+    if plan.dimensions == 3:
+        out.append(("plan.dimensions", "single shooting flies the seed's planar equations "
+                    "(seed eq 6.1-6.4); a 3D mission needs method = 'collocation'"))
     if (flown != list(SEED_PLAN) or len(mission.vehicle.stages) != 1 or plan.branches
             or mission.in_flight):
         what = []
@@ -80,9 +83,6 @@ def problems(mission) -> list[tuple[str, str]]:
                         f"{k} (end {e})" for k, e in SEED_PLAN) + "); this mission has "
                     + "; ".join(what) + ": use method = 'collocation'"))
         return out
-    if plan.dimensions == 3:
-        out.append(("plan.dimensions", "single shooting flies the seed's planar equations "
-                    "(seed eq 6.1-6.4); a 3D mission needs method = 'collocation'"))
     if mission.vehicle.fairing is not None:
         out.append(("vehicle.fairing", "single shooting has no fairing jettison (no phase ends "
                     "with end = 'fairing'): remove the fairing or use method = 'collocation'"))
@@ -313,7 +313,7 @@ def summary(out: dict, mission) -> dict:
         "max_axial_acceleration_g": float(np.max(axial)) / G0,
         "max_q_alpha_pa_deg": float(np.max(np.abs(q * alpha))) * 180.0 / math.pi,
         "constraint_violation": float(max(0.0, -np.min(res.constraints))),
-        "design_variables_at_bounds": at_bounds,
+        "design_variables_at_bounds": at_bounds, "launch_azimuth_deg": None,
         "phases": _phase_table(out, mission), "drops": [],
         "verification_max_rel_error": None, "verification_per_phase": None,
         "num_nodes": None,

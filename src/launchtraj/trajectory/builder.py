@@ -38,6 +38,10 @@ LAW_END_PARAMETERS = {"linear_pitch_over": "pitch_over_duration_s",
 
 AZIMUTH_RANGE_DEG = 20.0
 """A free launch azimuth stays within this of its estimate (``orbits.launch_azimuth``)."""
+DOGLEG_AZIMUTH_RANGE_DEG = 60.0
+"""The same with a free thrust azimuth (a dogleg): the estimate of an inclination the plane
+cannot reach is due east, and the best launch can be far from it (a 20 deg dogleg from
+28.5 deg N stopped on a 20 deg range's bound at 110 deg)."""
 
 
 def phase_states(mission, i: int) -> tuple[str, ...]:
@@ -205,8 +209,8 @@ def _link(traj, phases, mission, i, with_mass: bool):
 
 def _launch_azimuth(traj, phases, mission):
     """One trajectory parameter ``launch_azimuth`` for every phase holding the heading: a
-    design variable within ``AZIMUTH_RANGE_DEG`` of its estimate when the inclination is a
-    target, else fixed."""
+    design variable within ``AZIMUTH_RANGE_DEG`` (a dogleg: ``DOGLEG_AZIMUTH_RANGE_DEG``) of
+    its estimate when the inclination is a target, else fixed."""
     held = [s.name for i, s in enumerate(mission.plan.phases)
             if mission.plan.ode(i) == "ascent_3d_hold"]
     if not held:
@@ -214,7 +218,8 @@ def _launch_azimuth(traj, phases, mission):
     beta = launch_azimuth(mission)
     kw = {"opt": False}
     if azimuth_free(mission):
-        half = np.deg2rad(AZIMUTH_RANGE_DEG)
+        dogleg = any(p.yaw == "free" for p in mission.plan.phases)
+        half = np.deg2rad(DOGLEG_AZIMUTH_RANGE_DEG if dogleg else AZIMUTH_RANGE_DEG)
         kw = {"opt": True, "lower": beta - half, "upper": beta + half, "ref": 1.0}
     traj.add_parameter("launch_azimuth", val=beta, units="rad", static_target=False,
                        targets={name: "heading" for name in held},

@@ -57,6 +57,11 @@ def summary(result: dict, mission) -> dict:
     """The JSON summary of ``trajectory.solve.solve``'s result (SI units, angles in deg)."""
     final = dict(result["final"])
     final["flight_path_angle_deg"] = math.degrees(final.pop("flight_path_angle"))
+    if mission.plan.dimensions == 3:  # east longitude in (-180, 180]
+        lon = math.degrees(final.pop("longitude"))
+        final["longitude_deg"] = lon - 360.0 * math.ceil((lon - 180.0) / 360.0)
+        final["latitude_deg"] = math.degrees(final.pop("latitude"))
+        final["heading_deg"] = math.degrees(final.pop("heading"))
     final["altitude_m"] = final["radius"] - mission.planet.radius
     ver = result["verification"]
     return _clean({
@@ -108,7 +113,16 @@ def report_text(s: dict) -> str:
         inc = orb.get("inclination_deg")
         lines.append(f"  orbit {orb['perigee_altitude'] / 1e3:.2f} x "
                      f"{orb['apogee_altitude'] / 1e3:.2f} km" +
-                     ("" if inc is None else f", inclination {inc:.3f} deg"))
+                     ("" if inc is None else f", inclination {inc:.3f} deg, RAAN "
+                      f"{orb['raan_deg']:.2f} deg, argument of perigee "
+                      f"{orb['argument_of_perigee_deg']:.2f} deg"))
+        if s.get("launch_azimuth_deg") is not None:
+            f = s["final"]
+            lines.append(f"  launch azimuth {s['launch_azimuth_deg']:.3f} deg; insertion at "
+                         f"{f['latitude_deg']:.3f} deg N, {f['longitude_deg']:.3f} deg E, "
+                         f"heading {f['heading_deg']:.3f} deg")
+        if s["design_variables_at_bounds"]:
+            lines.append(f"  design variables at bounds: {s['design_variables_at_bounds']}")
     ver = s["verification_max_rel_error"]
     lines.append(f"  max dynamic pressure {s['max_dynamic_pressure_pa'] / 1e3:.1f} kPa; "
                  f"re-integration mismatch {'-' if ver is None else f'{ver:.1e}'}")
