@@ -73,7 +73,7 @@ BAD_CASES = {
     "latitude_off_equator": (1, ["launch_site: the planar", "flies from the equator",
                                  "latitude_deg and altitude_m must be 0"]),
     "latitude_out_of_range": (1, ["launch_site.latitude_deg = 95.0",
-                                  "less than or equal to 89", "singular at the poles"]),
+                                  "less than or equal to 85", "singular at the poles"]),
     "launch_altitude_nonzero": (1, ["launch_site: the planar", "must be 0"]),
     "empty_phase_plan": (1, ["plan.phases = []", "at least 1 item"]),
     "unknown_phase": (1, ['plan.phases[3].kind = "gravity_trun"', 'did you mean "gravity_turn"']),
@@ -162,7 +162,7 @@ def test_every_defect_in_one_file_is_reported():
     msgs = info.value.messages
     expected = ['vehicle.stages[0].engine.isp_vacuum_s = "400": Input should be a valid number',
                 "vehicle.stages[0].engine.count = 2.0: Input should be a valid integer",
-                "launch_site.latitude_deg = -91.0: Input should be greater than or equal to -89",
+                "launch_site.latitude_deg = -91.0: Input should be greater than or equal to -85",
                 'environment.atmosphere.model = "isa": Input should be',
                 'solver.optimizer = "snopt": Input should be',
                 'vehicle.stages[0].drag_scal = 1.0: unknown key; did you mean "drag_scale"?']
