@@ -90,6 +90,12 @@ def _planar_only(m) -> None:
     if target.inclination_deg not in (None, 0.0):
         raise ValueError(f"target.inclination_deg: {target.inclination_deg:g} deg needs "
                          "plan.dimensions = 3 (the planar model flies the equator, 0 deg)")
+    for key in ("raan_deg", "argument_of_perigee_deg"):
+        if getattr(target, key) is not None:
+            raise ValueError(f"target.{key} needs plan.dimensions = 3 (the planar model's "
+                             "orbit is equatorial)")
+    if site.launch_sidereal_angle_deg is not None:
+        raise ValueError("launch_site.launch_sidereal_angle_deg needs plan.dimensions = 3")
     if site.launch_azimuth_deg not in (None, 90.0):
         raise ValueError(f"launch_site.launch_azimuth_deg: {site.launch_azimuth_deg:g} deg "
                          "needs plan.dimensions = 3 (the planar model flies due east)")
@@ -103,6 +109,7 @@ def _three_d(m) -> None:
     plane (|lat| <= i <= 180 - |lat|) unless a phase has free yaw (a dogleg)."""
     site, target = m.launch_site, m.target
     inc = target.inclination_deg
+    _node_and_perigee(m)
     if inc is None:
         if "launch_direction" in site.model_fields_set:
             raise ValueError("launch_site.launch_direction chooses between the two azimuths "
@@ -123,6 +130,36 @@ def _three_d(m) -> None:
             f"{lat:g} < i < {180.0 - lat:g} deg, {INCLINATION_MARGIN_DEG:g} deg clear of "
             "either end; at the low end leave inclination_deg out and launch due east): add a "
             "free_control phase with yaw = 'free' to fly a dogleg")
+
+
+NODE_MIN_INCLINATION_DEG = 0.1
+"""Below this inclination the node (and so RAAN and argument of perigee) is undefined."""
+
+
+def _node_and_perigee(m) -> None:
+    """A RAAN or argument-of-perigee target needs an inclined plane, the argument of perigee
+    an eccentric orbit; a RAAN with a fixed launch time needs free yaw (the plane in the
+    ascent is set by the site, the azimuth and the time)."""
+    site, target = m.launch_site, m.target
+    wants = [k for k in ("raan_deg", "argument_of_perigee_deg") if getattr(target, k) is not None]
+    if not wants:
+        return
+    if target.inclination_deg is None or target.inclination_deg < NODE_MIN_INCLINATION_DEG or \
+            target.inclination_deg > 180.0 - NODE_MIN_INCLINATION_DEG:
+        raise ValueError(f"target.{wants[0]} needs target.inclination_deg between "
+                         f"{NODE_MIN_INCLINATION_DEG:g} and {180 - NODE_MIN_INCLINATION_DEG:g} "
+                         "deg (an equatorial orbit has no node)")
+    if target.argument_of_perigee_deg is not None and not \
+            target.apogee_altitude - target.perigee_altitude > 1.0e3:
+        raise ValueError("target.argument_of_perigee_deg needs an eccentric target (apogee at "
+                         "least 1 km above the perigee): a circular orbit has no perigee")
+    dogleg = any(p.yaw == "free" for p in m.plan.phases)
+    if target.raan_deg is not None and site.launch_sidereal_angle_deg is not None and \
+            not dogleg:
+        raise ValueError("target.raan_deg with a fixed launch_site.launch_sidereal_angle_deg: "
+                         "an ascent in the plane cannot move the node; leave the sidereal "
+                         "angle out (the launch time is then chosen) or add a free_control "
+                         "phase with yaw = 'free'")
 
 
 def start_and_site(m) -> None:

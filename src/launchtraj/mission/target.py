@@ -26,6 +26,10 @@ class LaunchSite(Section):
     launch_azimuth_deg: float | None = Field(None, ge=-180.0, le=360.0, description=(
         "3D: launch azimuth, clockwise from north, fixed (default: from target.inclination_deg "
         "and launch_direction, a design variable; without an inclination 90, due east)"))
+    launch_sidereal_angle_deg: float | None = Field(None, ge=0.0, lt=360.0, description=(
+        "3D: Greenwich sidereal angle at lift-off (the right ascension of the prime meridian, "
+        "which fixes the launch time in the sidereal day); none: free, the launch window's "
+        "time that puts the node at target.raan_deg"))
     launch_direction: Literal["northerly", "southerly"] = Field("northerly", description=(
         "3D: which of the two azimuths that reach target.inclination_deg (northerly: the "
         "ascending node is passed first)"))
@@ -68,6 +72,12 @@ class Target(Section):
     inclination_deg: float | None = Field(None, ge=0.0, le=180.0, description=(
         "3D: inclination of the orbit plane, constrained at insertion (none: the launch "
         "azimuth decides it)"))
+    raan_deg: float | None = Field(None, ge=0.0, lt=360.0, description=(
+        "3D: right ascension of the ascending node, from the equinox (with "
+        "launch_site.launch_sidereal_angle_deg free, it sets the launch time)"))
+    argument_of_perigee_deg: float | None = Field(None, ge=0.0, lt=360.0, description=(
+        "3D, eccentric targets: argument of perigee of the orbit inserted into (the "
+        "transfer orbit of a plan with a 'transfer' end), constrained at insertion"))
     circularization: Literal["none", "impulsive"] = Field("none", description=(
         "perigee_apogee: 'impulsive' adds an impulsive circularization burn at the apogee by "
         "the last stage (its propellant from the rocket equation); a finite burn is a plan "

@@ -34,6 +34,7 @@ from launchtraj.phases.common import VEHICLE_PARAMETERS
 from launchtraj.shooting.flight import guess_flight
 from launchtraj.trajectory.builder import build_trajectory, stage_parameter
 from launchtraj.trajectory.mass_budget import MassBudgetComp, stage_input
+from launchtraj.trajectory.orbit_conditions import add_orbit_conditions
 from launchtraj.trajectory.outputs import FlightFiguresComp, timeseries_length
 
 OBJECTIVES = {"min_propellant": ("total_propellant_mass", 1.0e5),
@@ -101,6 +102,7 @@ class MissionTrajectoryGroup(om.Group):
                          src_indices=[end], flat_src_indices=True)
         for p in names:
             self.connect(f"traj.{p}.timeseries.dynamic_pressure", f"figures.q:{p}")
+        add_orbit_conditions(self, m, traj)
         self._mass_constraints(m, burns)
         self._defaults(m)
         if self.options["design_variables"]:

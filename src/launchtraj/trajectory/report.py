@@ -114,8 +114,11 @@ def report_text(s: dict) -> str:
         lines.append(f"  orbit {orb['perigee_altitude'] / 1e3:.2f} x "
                      f"{orb['apogee_altitude'] / 1e3:.2f} km" +
                      ("" if inc is None else f", inclination {inc:.3f} deg, RAAN "
-                      f"{orb['raan_deg']:.2f} deg, argument of perigee "
-                      f"{orb['argument_of_perigee_deg']:.2f} deg"))
+                      f"{orb['raan_deg']:.2f} deg (from the {orb['raan_reference']}), "
+                      f"argument of perigee {orb['argument_of_perigee_deg']:.2f} deg"))
+        if orb.get("launch_sidereal_angle_deg") is not None:
+            lines.append(f"  lift-off at a Greenwich sidereal angle of "
+                         f"{orb['launch_sidereal_angle_deg']:.3f} deg")
         if s.get("launch_azimuth_deg") is not None:
             f = s["final"]
             lines.append(f"  launch azimuth {s['launch_azimuth_deg']:.3f} deg; insertion at "

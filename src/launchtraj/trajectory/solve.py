@@ -15,6 +15,7 @@ import numpy as np
 import openmdao.api as om
 
 from launchtraj.mission.orbits import final_target
+from launchtraj.trajectory.orbit_conditions import launch_sidereal_angle
 from launchtraj.solvers import make_driver, settings
 from launchtraj.trajectory.group import OBJECTIVES, MissionTrajectoryGroup
 from launchtraj.trajectory.guess import set_flight_guess
@@ -184,6 +185,19 @@ def _launch_azimuth(prob, mission, phases):
     return next(p["heading_start"] for p in phases.values() if "heading_start" in p)
 
 
+def _insertion_argument_of_perigee(prob, mission) -> float:
+    """Argument of perigee [deg] at the end of the phase inserting into the target orbit."""
+    from launchtraj.trajectory import verify as verification
+    from launchtraj.trajectory.orbit_conditions import conditions
+
+    phase = next(p for p, element, _ in conditions(mission) if element == "argument_of_perigee")
+    ts = f"traj.{phase}.timeseries"
+    state = {k: _val(prob, f"{ts}.{k}", -1) for k in ("radius", "longitude", "latitude",
+                                                       "speed", "flight_path_angle", "heading")}
+    return verification.spherical_orbit(state, mission.planet,
+                                        _val(prob, f"{ts}.time", -1))["argument_of_perigee_deg"]
+
+
 def solve_file(mission_file, segments_factor: float = 1.0, recorder=None,
                print_level: int = 0) -> dict:
     """``solve`` a loaded mission file (``mission.files.MissionFile``) with its own solver
@@ -206,13 +220,28 @@ def _final_errors(prob, mission, final, t_end):
         errors = {k: final[k] - ins[k] for k in tolerances}
         return errors, tolerances, verification.planar_orbit(final, mission.planet)
     orbit = verification.spherical_orbit(final, mission.planet, t_end)
+    theta = launch_sidereal_angle(mission, orbit["raan_deg"])
+    orbit["launch_sidereal_angle_deg"] = theta
+    orbit["raan_reference"] = "prime meridian at lift-off" if theta is None else "equinox"
+    if theta is not None:
+        orbit["raan_deg"] = (orbit["raan_deg"] + theta) % 360.0
     last = f"traj.{mission.plan.names[-1]}.timeseries"
     errors = {"radius": final["radius"] - ins["radius"],
               "speed": _val(prob, f"{last}.inertial_speed", -1) - ins["inertial_speed"],
               "flight_path_angle": final["flight_path_angle"]}
-    if mission.target.inclination_deg is not None:
-        errors["inclination_deg"] = orbit["inclination_deg"] - mission.target.inclination_deg
+    t = mission.target
+    if t.inclination_deg is not None:
+        errors["inclination_deg"] = orbit["inclination_deg"] - t.inclination_deg
         tolerances["inclination_deg"] = INCLINATION_TOLERANCE_DEG
+    if t.raan_deg is not None:
+        errors["raan_deg"] = (orbit["raan_deg"] - t.raan_deg + 180.0) % 360.0 - 180.0
+        tolerances["raan_deg"] = INCLINATION_TOLERANCE_DEG
+    if t.argument_of_perigee_deg is not None:
+        # of the orbit inserted into: the transfer's when the plan flies one
+        aop = _insertion_argument_of_perigee(prob, mission)
+        errors["argument_of_perigee_deg"] = (aop - t.argument_of_perigee_deg + 180.0) % \
+            360.0 - 180.0
+        tolerances["argument_of_perigee_deg"] = INCLINATION_TOLERANCE_DEG
     return errors, tolerances, orbit
 
 
