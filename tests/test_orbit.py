@@ -149,3 +149,35 @@ def test_2d_matches_3d_equatorial():
     # vis-viva, independent of the code path
     np.testing.assert_allclose(o2["semi_major_axis"],
                                1.0 / (2.0 / R2D - np.sum(vel * vel, axis=1) / MU), rtol=1e-12)
+
+
+@pytest.mark.parametrize("inc_deg", [28.5, 98.2])
+@pytest.mark.parametrize("raan_deg", [30.0, 120.0, 210.0, 300.0])
+@pytest.mark.parametrize("argp_deg", [45.0, 135.0, 225.0, 315.0])
+def test_node_and_perigee_in_every_quadrant(inc_deg, raan_deg, argp_deg):
+    """RAAN and argument of perigee come back in [0, 2 pi) in every quadrant, prograde and
+    retrograde (the atan2 branches of ``orbit.cartesian``)."""
+    a, e, nu = 8.0e6, 0.1, np.deg2rad(17.0)
+    pos, vel = state_from_elements(a, e, np.deg2rad(inc_deg), np.deg2rad(raan_deg),
+                                   np.deg2rad(argp_deg), nu)
+    out = _cart(pos, vel)
+    assert np.degrees(out["raan"][0]) == pytest.approx(raan_deg, abs=1e-9)
+    assert np.degrees(out["argument_of_perigee"][0]) == pytest.approx(argp_deg, abs=1e-9)
+    assert np.degrees(out["inclination"][0]) == pytest.approx(inc_deg, abs=1e-9)
+
+
+def test_near_circular_and_near_equatorial_behaviour():
+    """Documented behaviour near the singular cases (docs/models.md, "Orbital elements"): the
+    argument of perigee of a nearly circular orbit follows the eccentricity vector (measured
+    error 3.8e-10 rad at e = 1e-7) and the RAAN of a nearly equatorial one the node vector
+    (measured 0 at i = 1e-6 rad); at e = 0 and i = 0 exactly they are whatever the rounding
+    gives (here RAAN 0, argument of perigee pi), in [0, 2 pi), and finite."""
+    argp, raan = np.deg2rad(200.0), np.deg2rad(75.0)
+    pos, vel = state_from_elements(7.0e6, 1e-7, np.deg2rad(40.0), raan, argp, 0.3)
+    assert abs(_cart(pos, vel)["argument_of_perigee"][0] - argp) < 1e-7
+    pos, vel = state_from_elements(7.0e6, 0.05, 1e-6, raan, argp, 0.3)
+    assert abs(_cart(pos, vel)["raan"][0] - raan) < 1e-7
+    pos, vel = state_from_elements(7.0e6, 0.0, 0.0, 0.0, 0.0, 0.3)
+    out = _cart(pos, vel)
+    for name in ("raan", "argument_of_perigee", "inclination", "eccentricity"):
+        assert np.isfinite(out[name][0]) and 0.0 <= out[name][0] < 2 * np.pi

@@ -29,7 +29,7 @@ import numpy as np
 
 from launchtraj.mission.files import load
 from launchtraj.trajectory import report
-from launchtraj.trajectory.solve import solve
+from launchtraj.trajectory.solve import solve_file
 
 MISSION_FILE = Path(__file__).with_name("tsto_2d.toml")
 RESULTS = Path(__file__).parents[2] / "docs" / "results"  # tracked: only with --write-docs
@@ -40,12 +40,7 @@ G0 = 9.80665
 def _solve(segments_factor: float) -> tuple[dict, object]:
     """Solve the mission file with its own solver settings, the grid scaled by the factor."""
     mf = load(MISSION_FILE)
-    st = mf.solver
-    res = solve(mf.mission, st.transcription, st.order, st.segments_factor * segments_factor,
-                st.optimizer,
-                {"max_iter": st.max_iter, "tol": st.tol} if st.optimizer == "ipopt" else None,
-                verify=st.verify)
-    return res, mf.mission
+    return solve_file(mf, segments_factor), mf.mission
 
 
 def _pitch_at_separation(res: dict) -> tuple[float, float] | None:
@@ -66,6 +61,7 @@ def main(out=None, segments_factor: float = 1.0, convergence: bool = False) -> d
     with ``convergence``, ``grid_convergence`` (GLOW at the factor and twice it).
     """
     out_dir = Path(out) if out is not None else DEFAULT_OUT
+    report.clear_outputs(out_dir)  # no previous run's files left beside this one's
     res, mission = _solve(segments_factor)
     s = report.write(res, mission, out_dir)
     gt = res["phases"]["gravity_turn"]

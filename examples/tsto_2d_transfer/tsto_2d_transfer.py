@@ -29,7 +29,7 @@ import numpy as np
 
 from launchtraj.mission.files import load
 from launchtraj.trajectory import report
-from launchtraj.trajectory.solve import solve
+from launchtraj.trajectory.solve import solve_file
 
 MISSION_FILE = Path(__file__).with_name("tsto_2d_transfer.toml")
 RESULTS = Path(__file__).parents[2] / "docs" / "results"  # tracked: only with --write-docs
@@ -41,11 +41,7 @@ G0 = 9.80665
 def _solve() -> tuple[dict, object]:
     """Solve the mission file with its own solver settings."""
     mf = load(MISSION_FILE)
-    st = mf.solver
-    res = solve(mf.mission, st.transcription, st.order, st.segments_factor, st.optimizer,
-                {"max_iter": st.max_iter, "tol": st.tol} if st.optimizer == "ipopt" else None,
-                verify=st.verify)
-    return res, mf.mission
+    return solve_file(mf), mf.mission
 
 
 def planar_orbit_of_state(radius: float, speed: float, fpa: float, planet) -> dict:
@@ -76,6 +72,7 @@ def main(out=None) -> dict:
     ``circularization`` (duration and propellant) and ``out_dir``.
     """
     out_dir = Path(out) if out is not None else DEFAULT_OUT
+    report.clear_outputs(out_dir)  # no previous run's files left beside this one's
     res, mission = _solve()
     s = report.write(res, mission, out_dir)
     planet = mission.planet

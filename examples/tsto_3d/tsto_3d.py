@@ -53,6 +53,7 @@ def main(out=None, mission_file: Path = MISSION_FILE, default_out: Path = DEFAUL
     ``out_dir``."""
     out_dir = Path(out) if out is not None else default_out
     mf = load(mission_file)
+    report.clear_outputs(out_dir)  # no previous run's files left beside this one's
     res = solve_file(mf)
     s = report.write(res, mf.mission, out_dir)
     s["phase_ends"] = phase_ends(res, mf.mission)

@@ -77,18 +77,6 @@ def _unusable_output_directory(out: Path) -> str:
     return ""
 
 
-def _clear_outputs(out: Path) -> None:
-    """Remove the files a solve writes from ``out`` (nothing else): a rejected or failed run
-    never leaves a previous run's summary claiming success."""
-    from launchtraj.trajectory import report
-
-    for name in (report.SUMMARY_NAME, report.SUMMARY_NAME + ".tmp", report.REPORT_NAME,
-                 report.PLOT_NAME, report.CASES_NAME):
-        path = out / name
-        if path.is_file() or path.is_symlink():
-            path.unlink()
-
-
 def _solve_collocation(mf, out: Path, record: bool, plot: bool, quiet: bool) -> dict:
     from launchtraj.trajectory import report
     from launchtraj.trajectory.solve import solve_file
@@ -114,7 +102,7 @@ def cmd_solve(args) -> int:
             print(f"--out {args.out}: {problem}; nothing written", file=sys.stderr)
             return EXIT_BAD_INPUT
         if Path(args.out).is_dir():
-            _clear_outputs(Path(args.out))
+            report.clear_outputs(Path(args.out))
     mf, errors = _load_mission(args.config)
     if errors:
         _print_errors(args.config, errors)
@@ -127,7 +115,7 @@ def cmd_solve(args) -> int:
         print(f"output directory {out}: {problem}; nothing written", file=sys.stderr)
         return EXIT_BAD_INPUT
     if out.is_dir():
-        _clear_outputs(out)
+        report.clear_outputs(out)
     record = mf.output.record if args.record is None else args.record
     plot = mf.output.plots if args.plots is None else args.plots
     out.mkdir(parents=True, exist_ok=True)
@@ -137,12 +125,12 @@ def cmd_solve(args) -> int:
         else:
             summary = _solve_collocation(mf, out, record, plot, args.quiet)
     except NotImplementedError as exc:  # a valid mission the solver cannot fly yet
-        _clear_outputs(out)
+        report.clear_outputs(out)
         print(f"{args.config}: {exc}; nothing written", file=sys.stderr)
         return EXIT_BAD_INPUT
     except Exception:  # noqa: BLE001 - reported, with the traceback, as an internal error
         traceback.print_exc()
-        _clear_outputs(out)
+        report.clear_outputs(out)
         print(f"internal error while solving {args.config}: nothing written to {out}",
               file=sys.stderr)
         return EXIT_INTERNAL

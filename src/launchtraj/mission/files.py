@@ -92,7 +92,7 @@ class SolverSettings(Section):
             if moved:
                 raise ValueError(f"ipopt: give {' and '.join(moved)} as solver."
                                  f"{' / solver.'.join(moved)} (one value for every optimizer)")
-            from launchtraj.solvers.ipopt_driver import rejected_ipopt_options
+            from launchtraj.solvers.ipopt_options import rejected_ipopt_options
 
             rejected = rejected_ipopt_options(self.ipopt)
             if rejected:

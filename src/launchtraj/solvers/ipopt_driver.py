@@ -27,59 +27,19 @@ is run once per new point and the total jacobian computed once per new point.
 
 from __future__ import annotations
 
-import time
-
 import numpy as np
 from openmdao.core.analysis_error import AnalysisError
-from openmdao.core.driver import Driver, DriverResult, RecordingDebugging
+from openmdao.core.driver import Driver, RecordingDebugging
 from openmdao.core.group import Group
-from openmdao.utils.om_warnings import DerivativesWarning, DriverWarning, issue_warning
+from openmdao.utils.om_warnings import DriverWarning, issue_warning
 
-from launchtraj.solvers.column_coloring import color_columns
-from launchtraj.solvers.feedforward_totals import FeedForwardTotals, NotFeedForward, ineligibility
+from launchtraj.solvers.ipopt_feedforward import FeedForwardMixin
+from launchtraj.solvers.ipopt_options import IPOPT_STATUS_NAMES, add_ipopt_options
 
 try:
     import cyipopt
 except ImportError:  # pragma: no cover - cyipopt-wheels is a hard dependency
     cyipopt = None
-
-#: IPOPT ApplicationReturnStatus values (IpReturnCodes_inc.h, IPOPT 3.14).
-IPOPT_STATUS_NAMES = {
-    0: "Solve_Succeeded",
-    1: "Solved_To_Acceptable_Level",
-    2: "Infeasible_Problem_Detected",
-    3: "Search_Direction_Becomes_Too_Small",
-    4: "Diverging_Iterates",
-    5: "User_Requested_Stop",
-    6: "Feasible_Point_Found",
-    -1: "Maximum_Iterations_Exceeded",
-    -2: "Restoration_Failed",
-    -3: "Error_In_Step_Computation",
-    -4: "Maximum_CpuTime_Exceeded",
-    -5: "Maximum_WallTime_Exceeded",
-    -10: "Not_Enough_Degrees_Of_Freedom",
-    -11: "Invalid_Problem_Definition",
-    -12: "Invalid_Option",
-    -13: "Invalid_Number_Detected",
-    -100: "Unrecoverable_Exception",
-    -101: "NonIpopt_Exception_Thrown",
-    -102: "Insufficient_Memory",
-    -199: "Internal_Error",
-}
-
-#: Options given to IPOPT unless overridden in ``options['ipopt_options']``.
-DEFAULT_IPOPT_OPTIONS = {
-    # OpenMDAO provides no second derivatives.
-    "hessian_approximation": "limited-memory",
-    "linear_solver": "mumps",
-    # The low-rank quasi-Newton term as extra rows of the augmented system, factored with it,
-    # instead of Sherman-Morrison (2 x history extra back-solves per iteration): same
-    # 20 iterations on P1 at 400 nodes, IPOPT's own time 0.12-0.13 s instead of 0.32-0.33 s.
-    "limited_memory_aug_solver": "extended",
-    # Suppress the IPOPT banner.
-    "sb": "yes",
-}
-
 
 class _IpoptCallbacks:
     """The problem object cyipopt calls; forwards to the driver's cached evaluations."""
@@ -110,7 +70,7 @@ class _IpoptCallbacks:
         return True
 
 
-class IpoptDriver(Driver):
+class IpoptDriver(FeedForwardMixin, Driver):
     """OpenMDAO driver that solves the problem with IPOPT through cyipopt.
 
     Parameters
@@ -327,7 +287,7 @@ class IpoptDriver(Driver):
 
         nlp = cyipopt.Problem(n=n, m=m, problem_obj=_IpoptCallbacks(self), lb=lb, ub=ub,
                               cl=cl, cu=cu)
-        self._add_ipopt_options(nlp)
+        add_ipopt_options(nlp, self.options, self.msginfo)
 
         # The model is at x0 after the initial run: seed the function cache with it.
         self._f_x = x0.copy()
@@ -352,91 +312,6 @@ class IpoptDriver(Driver):
             issue_warning(f"{self.msginfo}: IPOPT did not converge (status {status}, "
                           f"{self.ipopt_message})", category=DriverWarning)
         return self.fail
-
-    def _setup_feedforward(self, prob, obj_name):
-        """FeedForwardTotals with its column coloring, or None (``totals_reason`` says why)."""
-        self.totals_method = "openmdao"
-        self.totals_reason = ""
-        self.num_colors = 0
-        if self.options["totals"] == "openmdao":
-            self.totals_reason = "option totals='openmdao'"
-            return None
-        reason = ineligibility(prob)
-        if reason is None and self.recording_options["record_derivatives"]:
-            reason = "record_derivatives is on (recorded through OpenMDAO's totals)"
-        if reason is None and "totals" in self.options["debug_print"]:
-            reason = "debug_print 'totals' is on (printed by OpenMDAO's totals)"
-        ff = None
-        if reason is None:
-            try:
-                self._ff_of = [obj_name] + self._nl_cons + self._lin_cons  # rows of its jacobian
-                ff = FeedForwardTotals(prob, self, self._ff_of, self._dv_names)
-            except NotFeedForward as err:
-                reason = str(err)
-        if reason is not None:
-            self.totals_reason = reason
-            return None
-        t0 = time.perf_counter()
-        self._ff_sparsity = ff.sparsity()
-        t1 = time.perf_counter()
-        ff.set_colors(color_columns(self._ff_sparsity))
-        self.num_colors = ff.num_colors
-        self.sparsity_time = t1 - t0
-        self.coloring_time = time.perf_counter() - t1
-        self.totals_method = "feedforward"
-        if self._coloring_info.dynamic and self._coloring_info.show_summary:
-            print(f"{self.msginfo}: total jacobian {ff.shape[0]} x {ff.shape[1]}, "
-                  f"{self._ff_sparsity.nnz} nonzeros, {ff.num_colors} colors (feed-forward "
-                  f"partials; sparsity {self.sparsity_time:.3f} s, coloring "
-                  f"{self.coloring_time:.3f} s)")
-        return ff
-
-    @DriverResult.track_stats(kind="deriv")
-    def _feedforward_totals(self):
-        """Partials at the model's current point, then the total-jacobian values (IPOPT order)."""
-        self._ff.linearize()
-        return self._ff.values(self._ff_rows, self._ff_cols)
-
-    def _check_feedforward_jac(self, vals):
-        """Zero rows/columns of the first jacobian, reported as OpenMDAO's check does."""
-        tol = self.options["singular_jac_tol"]
-        nz = np.abs(vals) > tol
-        rows = np.zeros(self._ff.shape[0], dtype=bool)
-        cols = np.zeros(self._ff.shape[1], dtype=bool)
-        rows[self._ff_rows[nz]] = True
-        cols[self._ff_cols[nz]] = True
-        of = self._ff_of
-        msgs = []
-        if not rows.all():
-            sizes = [self._responses[c]["size"] for c in of]
-            msgs.append("The following constraints or objectives cannot be impacted by the "
-                        "design variables of the problem at the current design point: "
-                        + ", ".join(_names_at(np.nonzero(~rows)[0], of, sizes)))
-        if not cols.all():
-            sizes = [self._designvars[d]["size"] for d in self._dv_names]
-            msgs.append("The following design variables have no impact on the constraints or "
-                        "objective at the current design point: "
-                        + ", ".join(_names_at(np.nonzero(~cols)[0], self._dv_names, sizes)))
-        if msgs:
-            if self.options["singular_jac_behavior"] == "error":
-                raise RuntimeError("\n".join(msgs))
-            issue_warning("\n".join(msgs), category=DerivativesWarning)
-
-    def _feedforward_structure(self):
-        """IPOPT's constraint-jacobian structure from the feed-forward sparsity.
-
-        Row 0 of that sparsity is the objective (its entries are the gradient's nonzeros), rows
-        1... are g's rows, nonlinear then linear constraints.
-        """
-        sp = self._ff_sparsity
-        order = np.lexsort((sp.col, sp.row))
-        rows, cols = sp.row[order].astype(int), sp.col[order].astype(int)
-        obj = rows == 0
-        self._ff_rows = np.concatenate([rows[obj], rows[~obj]])
-        self._ff_cols = np.concatenate([cols[obj], cols[~obj]])
-        self._ff_nobj = int(obj.sum())
-        self.jac_sparsity_source = "feedforward"
-        return rows[~obj] - 1, cols[~obj]
 
     def _openmdao_structure(self, coloring, n, con_offsets, dv_offsets):
         """IPOPT's structure from OpenMDAO's total coloring (or dense); linear rows computed."""
@@ -485,20 +360,6 @@ class IpoptDriver(Driver):
         self._nl_jac_cols = nl_c
         return (np.concatenate([nl_r, lin_r]).astype(int),
                 np.concatenate([nl_c, lin_c]).astype(int))
-
-    def _add_ipopt_options(self, nlp):
-        opts = dict(DEFAULT_IPOPT_OPTIONS)
-        opts["print_level"] = self.options["print_level"]
-        opts["max_iter"] = self.options["max_iter"]
-        opts["tol"] = float(self.options["tol"])
-        opts.update(self.options["ipopt_options"])
-        for key, val in opts.items():
-            val = _ipopt_value(val)
-            try:
-                nlp.add_option(key, val)
-            except TypeError as err:
-                raise ValueError(f"{self.msginfo}: IPOPT rejected option {key}={val!r} "
-                                 f"({err}).") from err
 
     def _update_result(self, result):
         result.ipopt_status = self.ipopt_status
@@ -577,13 +438,6 @@ class IpoptDriver(Driver):
         return self._grad_val, self._jac_val
 
 
-def _names_at(index, names, sizes):
-    """``name[i]`` labels of flat positions ``index`` in a vector of the named blocks."""
-    ends = np.cumsum(sizes)
-    which = np.searchsorted(ends, index, side="right")
-    return [f"{names[w]}[{i - (ends[w] - sizes[w])}]" for w, i in zip(which, index)]
-
-
 def _bound(val, size, default):
     """A bound from the autoscaler's BoundMap (None means unbounded) as a float array."""
     if val is None:
@@ -591,38 +445,3 @@ def _bound(val, size, default):
     return np.broadcast_to(np.asarray(val, dtype=float).ravel(), (size,)).copy()
 
 
-def _ipopt_value(val):
-    """An option value as IPOPT takes it: 'yes'/'no' for booleans, plain int/float."""
-    if isinstance(val, (bool, np.bool_)):
-        return "yes" if val else "no"
-    if isinstance(val, np.integer):
-        return int(val)
-    if isinstance(val, np.floating):
-        return float(val)
-    return val
-
-
-class _OptionProbe:
-    """The smallest NLP cyipopt accepts: only used to ask IPOPT whether options are valid."""
-
-    def objective(self, x):
-        return 0.0
-
-    def gradient(self, x):
-        return np.zeros(1)
-
-
-def rejected_ipopt_options(options: dict) -> dict:
-    """Options IPOPT itself rejects (unknown name, wrong type), as {name: value}.
-
-    Asked of IPOPT before a solve, so a mission file's ``[solver.ipopt]`` is checked on load
-    rather than after the problem is built (IPOPT prints its own explanation of each).
-    """
-    nlp = cyipopt.Problem(n=1, m=0, problem_obj=_OptionProbe(), lb=[0.0], ub=[1.0])
-    rejected = {}
-    for key, val in options.items():
-        try:
-            nlp.add_option(key, _ipopt_value(val))
-        except TypeError:
-            rejected[key] = val
-    return rejected

@@ -170,6 +170,16 @@ def reintegration_history(result: dict, mission) -> dict | None:
     return hist
 
 
+def clear_outputs(out_dir) -> None:
+    """Remove the files a solve writes from ``out_dir`` (nothing else): a rejected or failed
+    run, or a run that records nothing, never leaves a previous run's files behind."""
+    out = Path(out_dir)
+    for name in (SUMMARY_NAME, SUMMARY_NAME + ".tmp", REPORT_NAME, PLOT_NAME, CASES_NAME):
+        path = out / name
+        if path.is_file() or path.is_symlink():
+            path.unlink()
+
+
 def write_files(s: dict, histories: dict | None, title: str, out_dir) -> dict:
     """Write report.txt, histories.png (when ``histories`` is given) and summary.json (last,
     atomically: a summary on disk always belongs to a finished run) into ``out_dir``."""

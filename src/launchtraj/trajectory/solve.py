@@ -15,10 +15,10 @@ import numpy as np
 import openmdao.api as om
 
 from launchtraj.mission.orbits import final_target
-from launchtraj.trajectory.orbit_conditions import launch_sidereal_angle
 from launchtraj.solvers import make_driver, settings
 from launchtraj.trajectory.group import OBJECTIVES, MissionTrajectoryGroup
 from launchtraj.trajectory.guess import set_flight_guess
+from launchtraj.trajectory.orbit_conditions import launch_sidereal_angle
 
 CONVERGED_TOLERANCES = {"radius": 1.0, "speed": 1.0e-2, "flight_path_angle": 1.0e-5}
 """Final-state errors [m, m/s, rad] within which a successful run counts as converged; in 3D
