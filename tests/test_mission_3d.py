@@ -278,6 +278,14 @@ def test_three_d_site_and_direction_keys_are_checked():
     assert "yaw" in str(info.value)
 
 
+def test_three_d_lift_off_is_followed_by_a_phase_that_holds_the_azimuth():
+    phases = guidance_phases("first", "burnout", upper_stage="second")
+    del phases[1:3]  # lift-off straight into the gravity turn: vertical forever, singular psi'
+    with pytest.raises(ValueError) as info:
+        quiet(seed_tsto_3d, plan={"dimensions": 3, "phases": phases})
+    assert "phases.1.kind" in str(info.value) and "gravity_turn" in str(info.value)
+
+
 def test_single_shooting_refuses_a_3d_mission():
     from launchtraj.mission.presets import seed_ssto
     from launchtraj.shooting.solve import problems

@@ -177,6 +177,11 @@ class Plan(Section):
             if p.end == "orbit" and i != len(self.phases) - 1:
                 raise ValueError(f"phases.{i}: end = 'orbit' is the last ascent phase's end")
         for i, p in enumerate(self.phases):
+            if self.dimensions == 3 and i and self.phases[i - 1].kind == "vertical_liftoff" \
+                    and p.kind not in ("linear_pitch_over", "free_control"):
+                raise ValueError(f"phases.{i}.kind: in 3D the vertical lift-off is followed by "
+                                 "a linear_pitch_over or a free_control phase (they hold the "
+                                 f"launch azimuth while near vertical), not {p.kind}")
             if p.yaw != "free":
                 continue
             if self.dimensions == 2:
