@@ -51,6 +51,15 @@ def altitude(inputs, derivs, radius_ref):
     return out, {("altitude", "radius"): np.ones_like(r)}
 
 
+def inertial_enu(r, lat, v, gam, psi, rotation_rate):
+    """East, north and up components of the inertial velocity v_I = v_rel + w x r of a
+    spherical rotating state: (V cos(gam) sin(psi) + w r cos(lat), V cos(gam) cos(psi),
+    V sin(gam))."""
+    cg = np.cos(gam)
+    return (v * cg * np.sin(psi) + rotation_rate * r * np.cos(lat), v * cg * np.cos(psi),
+            v * np.sin(gam))
+
+
 def spherical_to_cartesian(inputs, derivs, rotation_rate):
     """Inertial position and velocity from the spherical rotating state at ``time``."""
     t = inputs["time"]
@@ -67,9 +76,7 @@ def spherical_to_cartesian(inputs, derivs, rotation_rate):
     sg, cg = np.sin(gam), np.cos(gam)
     sp, cp = np.sin(psi), np.cos(psi)
     sl, cl = np.sin(lat), np.cos(lat)
-    v_e = v * cg * sp + w * r * cl
-    v_n = v * cg * cp
-    v_u = v * sg
+    v_e, v_n, v_u = inertial_enu(r, lat, v, gam, psi, w)
     col = (lambda a: a[..., None])  # scalar per node against (nn, 3) vectors
     pos = col(r) * up
     vel = col(v_e) * east + col(v_n) * north + col(v_u) * up

@@ -20,7 +20,7 @@ v_h: singular when the inertial velocity is vertical (v_h = 0), which needs w r 
 
 import numpy as np
 
-from launchtraj.physics.frames import atan2
+from launchtraj.physics.frames import atan2, inertial_enu
 
 _INPUTS = ("radius", "latitude", "speed", "flight_path_angle", "heading")
 
@@ -37,9 +37,7 @@ def inertial_velocity(inputs, derivs, rotation_rate):
     sg, cg = np.sin(gam), np.cos(gam)
     sp, cp = np.sin(psi), np.cos(psi)
     sl, cl = np.sin(lat), np.cos(lat)
-    v_e = v * cg * sp + w * r * cl
-    v_n = v * cg * cp
-    v_u = v * sg
+    v_e, v_n, v_u = inertial_enu(r, lat, v, gam, psi, w)
     vh2 = v_e * v_e + v_n * v_n
     vh = np.sqrt(vh2)
     vi2 = vh2 + v_u * v_u
