@@ -7,6 +7,8 @@
   vector and a node vector written in this file;
 - a RAAN target with the launch time free: the Greenwich sidereal angle at lift-off that puts
   the node there, checked by rotating the final inertial state written here;
+- a free insertion (energy and angular momentum held, the true anomaly free): the apsides
+  reached by vis-viva here, off the perigee, and a GLOW no larger than the perigee insertion's;
 - the located errors of targets that have no node or no perigee, and of a RAAN with a fixed
   launch time on an ascent in the plane.
 """
@@ -58,7 +60,9 @@ def _mission(**target):
 
 
 MISSIONS = {"perigee": lambda: _mission(argument_of_perigee_deg=50.0),
-            "node": lambda: _mission(raan_deg=120.0)}
+            "node": lambda: _mission(raan_deg=120.0),
+            "at_perigee": _mission,
+            "anywhere": lambda: _mission(insertion_point="free")}
 
 
 @pytest.fixture(scope="module")
@@ -113,7 +117,30 @@ def test_raan_sets_the_launch_time(solved):
     assert res["orbit"]["raan_deg"] == pytest.approx(120.0, abs=1e-9)
 
 
+def test_free_insertion_reaches_the_orbit_off_its_perigee(solved):
+    """Measured 2026-12-16: 205 930.58 kg against 205 958.45 kg at the perigee, inserted at
+    200.37 km, 2.6 deg of true anomaly past the perigee."""
+    mission, res = solved("anywhere")
+    _, at_perigee = solved("at_perigee")
+    assert res["converged"] and at_perigee["converged"]
+    pl = mission.planet
+    pos, vel = _inertial(res["final"], res["phases"]["upper"]["t_end"], pl)
+    r, v2 = np.linalg.norm(pos), vel @ vel
+    a = 1.0 / (2.0 / r - v2 / pl.mu)
+    h = np.cross(pos, vel)
+    e_vec = np.cross(vel, h) / pl.mu - pos / r
+    e = np.linalg.norm(e_vec)
+    assert abs(a * (1 - e) - (pl.radius + 2.0e5)) < 100.0
+    assert abs(a * (1 + e) - (pl.radius + 1.0e6)) < 100.0
+    nu = math.degrees(math.acos(e_vec @ pos / (e * r)))
+    assert nu > 0.5  # not at the perigee
+    assert res["objective"][1] <= at_perigee["objective"][1] * (1.0 + 1e-6)
+    assert res["verification"]["worst"] < 1e-3
+
+
 @pytest.mark.parametrize("target, where", [
+    ({"kind": "circular", "altitude_m": 4e5, "inclination_deg": 51.6,
+      "insertion_point": "free"}, "eccentric target"),
     ({"kind": "circular", "altitude_m": 4e5, "inclination_deg": 51.6,
       "argument_of_perigee_deg": 10.0}, "eccentric target"),
     ({"kind": "perigee_apogee", "perigee_altitude_m": 2e5, "apogee_altitude_m": 1e6,

@@ -136,6 +136,20 @@ NODE_MIN_INCLINATION_DEG = 0.1
 """Below this inclination the node (and so RAAN and argument of perigee) is undefined."""
 
 
+def _free_insertion(m) -> None:
+    """A free insertion needs the 3D model and an eccentric target (on a circular orbit the
+    angular momentum held is its largest for the energy: a condition with no gradient)."""
+    t = m.target
+    if t.insertion_point != "free":
+        return
+    if m.plan.dimensions != 3:
+        raise ValueError("target.insertion_point = 'free' needs plan.dimensions = 3")
+    if not t.apogee_altitude - t.perigee_altitude > 1.0e3:
+        raise ValueError("target.insertion_point = 'free' needs an eccentric target (apogee at least "
+                         "1 km above the perigee): on a circular orbit insert at it, the "
+                         "default 'perigee'")
+
+
 def _node_and_perigee(m) -> None:
     """A RAAN or argument-of-perigee target needs an inclined plane, the argument of perigee
     an eccentric orbit; a RAAN with a fixed launch time needs free yaw (the plane in the
@@ -166,6 +180,7 @@ def start_and_site(m) -> None:
     """The planar model's site is on the equator at sea level (``_planar_only``), a 3D target
     inclination reachable from the site (``_three_d``); a pad start begins with the vertical
     lift-off, an in-flight start with a flight phase."""
+    _free_insertion(m)
     if m.plan.dimensions == 2:
         _planar_only(m)
     else:

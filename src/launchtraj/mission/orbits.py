@@ -16,6 +16,24 @@ def flies_transfer(mission) -> bool:
     return any(p.end == "transfer" for p in mission.plan.phases)
 
 
+def free_insertion(mission, end: str) -> bool:
+    """The phase ending with ``end`` inserts into the eccentric target anywhere on it
+    (``target.insertion_point = 'free'``): the 'transfer' end, or the 'orbit' end of a plan that
+    flies no transfer (its final orbit is then the target itself)."""
+    if mission.target.insertion_point != "free":
+        return False
+    return end == "transfer" or (end == "orbit" and not flies_transfer(mission))
+
+
+def orbit_invariants(target, planet) -> dict:
+    """Specific energy -mu / (2 a) [m^2/s^2] and angular momentum sqrt(2 mu r_p r_a / (r_p +
+    r_a)) [m^2/s] of the target's orbit: what a free insertion holds."""
+    rp = planet.radius + target.perigee_altitude
+    ra = planet.radius + target.apogee_altitude
+    return {"specific_energy": -planet.mu / (rp + ra),
+            "angular_momentum": math.sqrt(2.0 * planet.mu * rp * ra / (rp + ra))}
+
+
 def final_target(mission):
     """The ``Target`` the last ascent phase ends on."""
     t = mission.target

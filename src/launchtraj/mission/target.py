@@ -78,6 +78,10 @@ class Target(Section):
     argument_of_perigee_deg: float | None = Field(None, ge=0.0, lt=360.0, description=(
         "3D, eccentric targets: argument of perigee of the orbit inserted into (the "
         "transfer orbit of a plan with a 'transfer' end), constrained at insertion"))
+    insertion_point: Literal["perigee", "free"] = Field("perigee", description=(
+        "3D, eccentric targets: 'perigee' inserts at the perigee (radius, speed, horizontal "
+        "velocity); 'free' anywhere on the orbit (its energy and angular momentum held, the "
+        "true anomaly free)"))
     circularization: Literal["none", "impulsive"] = Field("none", description=(
         "perigee_apogee: 'impulsive' adds an impulsive circularization burn at the apogee by "
         "the last stage (its propellant from the rocket equation); a finite burn is a plan "

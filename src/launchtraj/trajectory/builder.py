@@ -16,7 +16,7 @@ import dymos as dm
 import numpy as np
 
 from launchtraj.mission.design import resolved
-from launchtraj.mission.orbits import final_target, launch_azimuth
+from launchtraj.mission.orbits import final_target, free_insertion, launch_azimuth
 from launchtraj.odes.wiring import FULL_STATES, STATES
 from launchtraj.phases.builders import PHASE_BUILDERS
 from launchtraj.phases.common import (
@@ -279,13 +279,14 @@ def _insertion(phase, mission, end):
     target = final_target(mission) if end == "orbit" else mission.target
     ins = target.insertion(mission.planet)
     speed = "speed" if mission.plan.dimensions == 2 else "inertial_speed"
-    phase.add_boundary_constraint("radius", loc="final", equals=ins["radius"], units="m",
-                                  ref=1.0e3)
-    if end == "orbit" or mission.environment.gravity == "point_mass":
-        phase.add_boundary_constraint(speed, loc="final", equals=ins[speed], units="m/s",
-                                      ref=10.0)
-    phase.add_boundary_constraint("flight_path_angle", loc="final", equals=0.0, units="rad",
-                                  ref=1.0e-2)
+    if not free_insertion(mission, end):  # free: energy and momentum (orbit_conditions)
+        phase.add_boundary_constraint("radius", loc="final", equals=ins["radius"], units="m",
+                                      ref=1.0e3)
+        if end == "orbit" or mission.environment.gravity == "point_mass":
+            phase.add_boundary_constraint(speed, loc="final", equals=ins[speed], units="m/s",
+                                          ref=10.0)
+        phase.add_boundary_constraint("flight_path_angle", loc="final", equals=0.0,
+                                      units="rad", ref=1.0e-2)
     if end == "orbit" and mission.plan.dimensions == 3 and \
             mission.target.inclination_deg is not None:
         phase.add_boundary_constraint("cos_inclination", loc="final", equals=float(

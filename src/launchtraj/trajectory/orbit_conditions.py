@@ -5,6 +5,9 @@ orbit's angles need the inertial state: at the end of the phase that inserts int
 they carry (the last phase, or the one ending on the transfer orbit), the final state goes
 through ``SphericalToCartesianComp`` and ``OrbitalElementsComp`` (one node) to
 ``AngleErrorComp``, constrained to sin(error) = 0 and cos(error) >= 0, smooth across the wrap.
+A free insertion (``target.insertion_point = 'free'``) holds the orbit's specific energy and angular
+momentum there instead of the perigee state: with the inclination, a, e and i anywhere on the
+orbit (both are smooth where e > 0).
 
 RAAN is measured by the frames from the inertial x axis through the prime meridian at lift-off
 (``physics.frames``); from the equinox it is that plus the Greenwich sidereal angle at
@@ -23,46 +26,69 @@ import openmdao.api as om
 from launchtraj.components.frames.spherical_to_cartesian import SphericalToCartesianComp
 from launchtraj.components.orbit.angle_error import AngleErrorComp
 from launchtraj.components.orbit.orbital_elements import OrbitalElementsComp
-from launchtraj.mission.orbits import flies_transfer
+from launchtraj.mission.orbits import flies_transfer, orbit_invariants
 from launchtraj.trajectory.outputs import timeseries_length
 
 SPHERICAL = ("time", "radius", "longitude", "latitude", "speed", "flight_path_angle", "heading")
 
 
+INVARIANT_REFS = {"specific_energy": 1.0e3, "angular_momentum": 1.0e4}
+"""Constraint refs [m^2/s^2, m^2/s] of a free insertion's invariants (of ~3e7 and ~5e10)."""
+
+
 def conditions(mission) -> list[tuple[str, str, float]]:
-    """(phase, element, target [rad]) of every angle the NLP holds."""
+    """(phase, element, target) of every element the NLP holds: angles [rad] (RAAN, argument
+    of perigee) and, for a free insertion, the orbit's invariants (``orbits.orbit_invariants``)."""
     t, site = mission.target, mission.launch_site
     names = mission.plan.names
+    insertion = next(p.name for p in mission.plan.phases if p.end == "transfer") \
+        if flies_transfer(mission) else names[-1]
     out = []
     if t.argument_of_perigee_deg is not None:
-        phase = next(p.name for p in mission.plan.phases if p.end == "transfer") \
-            if flies_transfer(mission) else names[-1]
-        out.append((phase, "argument_of_perigee", math.radians(t.argument_of_perigee_deg)))
+        out.append((insertion, "argument_of_perigee", math.radians(t.argument_of_perigee_deg)))
     if t.raan_deg is not None and site.launch_sidereal_angle_deg is not None:
         out.append((names[-1], "raan",
                     math.radians(t.raan_deg - site.launch_sidereal_angle_deg) % (2 * math.pi)))
+    if t.insertion_point == "free":
+        for element, value in orbit_invariants(t, mission.planet).items():
+            out.append((insertion, element, value))
     return out
 
 
 def add_orbit_conditions(group, mission, traj) -> None:
-    """Add the condition chains and their constraints to ``group`` (module docstring)."""
+    """Add the condition chains and their constraints to ``group`` (module docstring): one
+    chain per phase end, the angles through ``AngleErrorComp``, the invariants directly."""
     planet = mission.planet
+    by_phase = {}
     for phase, element, target in conditions(mission):
+        by_phase.setdefault(phase, []).append((element, target))
+    for phase, wanted in by_phase.items():
         sub = om.Group()
         sub.add_subsystem("cartesian", SphericalToCartesianComp(num_nodes=1, planet=planet),
                           promotes=["*"])
         sub.add_subsystem("elements", OrbitalElementsComp(num_nodes=1, planet=planet),
                           promotes=["*"])
-        sub.add_subsystem("error", AngleErrorComp(num_nodes=1, target=float(target)),
-                          promotes_inputs=[("angle", element)], promotes_outputs=["*"])
-        name = f"orbit_{element}"
+        name = f"orbit_at_{phase}"
+        constraints = []
+        for element, target in wanted:
+            if element in INVARIANT_REFS:
+                constraints.append((element, {"equals": target,
+                                              "ref": INVARIANT_REFS[element]}))
+                continue
+            sub.add_subsystem(f"{element}_error", AngleErrorComp(num_nodes=1,
+                                                                 target=float(target)),
+                              promotes_inputs=[("angle", element)],
+                              promotes_outputs=[("sin_error", f"{element}_sin_error"),
+                                                ("cos_error", f"{element}_cos_error")])
+            constraints += [(f"{element}_sin_error", {"equals": 0.0, "ref": 1.0e-3}),
+                            (f"{element}_cos_error", {"lower": 0.0})]
         group.add_subsystem(name, sub)
         end = timeseries_length(traj, phase) - 1
         for state in SPHERICAL:
             group.connect(f"traj.{phase}.timeseries.{state}", f"{name}.{state}",
                           src_indices=[end], flat_src_indices=True)
-        group.add_constraint(f"{name}.sin_error", equals=0.0, ref=1.0e-3)
-        group.add_constraint(f"{name}.cos_error", lower=0.0)
+        for output, kw in constraints:
+            group.add_constraint(f"{name}.{output}", **kw)
 
 
 def launch_sidereal_angle(mission, raan_x: float) -> float | None:

@@ -14,7 +14,7 @@ import warnings
 import numpy as np
 import openmdao.api as om
 
-from launchtraj.mission.orbits import final_target
+from launchtraj.mission.orbits import final_target, free_insertion
 from launchtraj.solvers import make_driver, settings
 from launchtraj.trajectory.group import OBJECTIVES, MissionTrajectoryGroup
 from launchtraj.trajectory.guess import set_flight_guess
@@ -220,16 +220,21 @@ def _final_errors(prob, mission, final, t_end):
         errors = {k: final[k] - ins[k] for k in tolerances}
         return errors, tolerances, verification.planar_orbit(final, mission.planet)
     orbit = verification.spherical_orbit(final, mission.planet, t_end)
+    t = mission.target
+    if free_insertion(mission, "orbit"):  # anywhere on the eccentric target: its apsides
+        errors = {"perigee_altitude": orbit["perigee_altitude"] - t.perigee_altitude,
+                  "apogee_altitude": orbit["apogee_altitude"] - t.apogee_altitude}
+        tolerances = {"perigee_altitude": 1.0, "apogee_altitude": 1.0}
+    else:
+        last = f"traj.{mission.plan.names[-1]}.timeseries"
+        errors = {"radius": final["radius"] - ins["radius"],
+                  "speed": _val(prob, f"{last}.inertial_speed", -1) - ins["inertial_speed"],
+                  "flight_path_angle": final["flight_path_angle"]}
     theta = launch_sidereal_angle(mission, orbit["raan_deg"])
     orbit["launch_sidereal_angle_deg"] = theta
     orbit["raan_reference"] = "prime meridian at lift-off" if theta is None else "equinox"
     if theta is not None:
         orbit["raan_deg"] = (orbit["raan_deg"] + theta) % 360.0
-    last = f"traj.{mission.plan.names[-1]}.timeseries"
-    errors = {"radius": final["radius"] - ins["radius"],
-              "speed": _val(prob, f"{last}.inertial_speed", -1) - ins["inertial_speed"],
-              "flight_path_angle": final["flight_path_angle"]}
-    t = mission.target
     if t.inclination_deg is not None:
         errors["inclination_deg"] = orbit["inclination_deg"] - t.inclination_deg
         tolerances["inclination_deg"] = INCLINATION_TOLERANCE_DEG
