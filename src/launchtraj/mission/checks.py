@@ -145,8 +145,8 @@ def _free_insertion(m) -> None:
     if m.plan.dimensions != 3:
         raise ValueError("target.insertion_point = 'free' needs plan.dimensions = 3")
     if not t.apogee_altitude - t.perigee_altitude > 1.0e3:
-        raise ValueError("target.insertion_point = 'free' needs an eccentric target (apogee at least "
-                         "1 km above the perigee): on a circular orbit insert at it, the "
+        raise ValueError("target.insertion_point = 'free' needs an eccentric target (apogee at "
+                         "least 1 km above the perigee): on a circular orbit insert at it, the "
                          "default 'perigee'")
 
 

@@ -2,8 +2,9 @@
 
 ``ode_links(kind, num_nodes, options)`` lists the ``Link``s of an ODE ('ascent_2d',
 'ascent_3d', 'ascent_3d_hold' or 'vertical_rise'); the OpenMDAO ODE groups add them as
-subsystems (``odes.ascent_2d``, ``odes.ascent_3d``, ``odes.vertical_rise``) and the kernel right-hand sides of the shooting propagator and of the
-verification evaluate the same components' kernels in the same order (``KernelChain``). One
+subsystems (``odes.ascent_2d``, ``odes.ascent_3d``, ``odes.vertical_rise``) and the kernel
+right-hand sides of the shooting propagator and of the verification evaluate the same
+components' kernels in the same order (``KernelChain``). One
 list, two consumers: the collocation model and the explicit integration cannot disagree on
 how the models connect.
 """

@@ -193,7 +193,8 @@ def guess_flight(mission, rtol: float = 1e-8, values: dict | None = None) -> Mis
         mid = 0.5 * (lo + hi)
         f = propagate_mission(mission, rtol, lpo=mid, stop_after=stop, values=values)
         end = f.phases[mission.plan.phases[stop].name].end_state
-        if f.failure or end is None or end[list(FULL_STATES[mission.plan.dimensions]).index("flight_path_angle")] < target:
+        k_fpa = FULL_STATES[mission.plan.dimensions].index("flight_path_angle")
+        if f.failure or end is None or end[k_fpa] < target:
             hi = mid
         else:
             lo = mid
