@@ -204,7 +204,7 @@ def test_seed_ssto_config():
     e = stage.engine
     assert (e.isp_vacuum_s, e.mass_flow_max_kg_s, e.nozzle_exit_area_m2, e.count,
             e.throttle_min) == (400.0, 1990.0, 10.0, 1, 1.0)
-    assert e.thrust_vacuum_n == pytest.approx(G0 * 400.0 * 1990.0, rel=1e-15)
+    assert e.total_thrust_vacuum_n == pytest.approx(G0 * 400.0 * 1990.0, rel=1e-15)
     assert m.vehicle.gross_mass_kg == 473.4e3  # seed table 7
     assert m.vehicle.payload_mass_kg == 0.0 and m.vehicle.fairing is None
     aero = m.environment.aerodynamics

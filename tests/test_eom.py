@@ -93,10 +93,10 @@ PITCH_YAW = {
     "drag": _u(0.0, 2e5),
     "lift": _u(-5e4, 5e4),
     "pitch": np.deg2rad(_u(-10.0, 89.0)),
-    "yaw": np.deg2rad(_u(-180.0, 180.0)),
+    "yaw_offset": np.deg2rad(_u(-90.0, 90.0)),
     "flight_path_angle": np.deg2rad(_u(-30.0, 85.0)),
-    "heading": np.deg2rad(_u(-180.0, 180.0)),
 }
+HEADING = np.deg2rad(_u(-180.0, 180.0))
 ALPHA_BANK = {
     "thrust": _u(1e5, 4e6),
     "drag": _u(0.0, 2e5),
@@ -138,13 +138,12 @@ def test_partials(case):
 
 # --------------------------------------------------------------------------- 2D = 3D at equator
 def test_2d_equals_3d_at_equator_with_pitch_yaw_steering():
-    """Seed eq 6.1-6.4 are the spherical EOM at lat 0, heading 90 deg, yaw = heading."""
+    """Seed eq 6.1-6.4 are the spherical EOM at lat 0, heading 90 deg, no yaw offset."""
     s = STATE_2D
     east = np.full(NN, 0.5 * np.pi)
     forces, _ = steering.pitch_yaw({"thrust": s["thrust"], "drag": s["drag"], "lift": s["lift"],
-                                    "pitch": s["pitch"], "yaw": east,
-                                    "flight_path_angle": s["flight_path_angle"],
-                                    "heading": east}, False)
+                                    "pitch": s["pitch"], "yaw_offset": np.zeros(NN),
+                                    "flight_path_angle": s["flight_path_angle"]}, False)
     # The pitch/yaw direction cosines reduce to the seed's cos/sin(theta - gam) thrust terms.
     alpha = s["pitch"] - s["flight_path_angle"]
     np.testing.assert_allclose(forces["force_along"], s["thrust"] * np.cos(alpha) - s["drag"],
@@ -165,9 +164,9 @@ def test_2d_equals_3d_at_equator_with_pitch_yaw_steering():
 
 
 def test_alpha_bank_equals_pitch_yaw_without_yaw_offset():
-    """Zero bank and alpha = pitch - gam give the same forces as pitch/yaw with yaw = heading."""
+    """Zero bank and alpha = pitch - gam give the same forces as pitch/yaw with no offset."""
     s = PITCH_YAW
-    py, _ = steering.pitch_yaw(dict(s, yaw=s["heading"]), False)
+    py, _ = steering.pitch_yaw(dict(s, yaw_offset=np.zeros(NN)), False)
     ab, _ = steering.alpha_bank({"thrust": s["thrust"], "drag": s["drag"], "lift": s["lift"],
                                  "angle_of_attack": s["pitch"] - s["flight_path_angle"],
                                  "bank_angle": np.zeros(NN)}, False)
@@ -182,7 +181,8 @@ def test_pitch_yaw_direction_cosines_are_a_unit_vector_matching_enu_geometry():
                                      lift=np.zeros(NN)), False)
     u = np.stack([out["force_along"], out["force_normal"], out["force_lateral"]], axis=-1)
     np.testing.assert_allclose(np.linalg.norm(u, axis=1), 1.0, rtol=1e-14)
-    th, yaw, gam, psi = s["pitch"], s["yaw"], s["flight_path_angle"], s["heading"]
+    th, gam, psi = s["pitch"], s["flight_path_angle"], HEADING
+    yaw = psi + s["yaw_offset"]
     enu = lambda e, n, up: np.stack([e, n, up], axis=-1)
     thrust_axis = enu(np.cos(th) * np.sin(yaw), np.cos(th) * np.cos(yaw), np.sin(th))
     along = enu(np.cos(gam) * np.sin(psi), np.cos(gam) * np.cos(psi), np.sin(gam))

@@ -13,10 +13,10 @@ RNG = np.random.default_rng(20261214)
 PHASES = ["boost", "sustain", "upper"]
 BURNS = {"a": ["boost", "sustain"], "b": ["upper"]}
 # One drop after phase 1 ('sustain'): stage 'a' separates and the fairing is jettisoned.
-ONE_DROP = {"phases": PHASES, "burns": BURNS, "drops": [(1, ("a",), True)], "fairing": True}
+ONE_DROP = {"phases": PHASES, "burns": BURNS, "drops": [(1, ("a",), True, ())], "fairing": True}
 # The fairing after phase 0, the stage after phase 1.
 TWO_DROPS = {"phases": PHASES, "burns": BURNS,
-             "drops": [(0, (), True), (1, ("a",), False)], "fairing": True}
+             "drops": [(0, (), True, ()), (1, ("a",), False, ())], "fairing": True}
 
 
 def _physical_inputs(rng) -> dict:

@@ -189,7 +189,7 @@ def test_axial_acceleration_limit(solved):
     stage = mission.vehicle.stage("second").engine
     m_f = _series(limited["prob"], mission.plan.names[-1], "mass")[-1]
     # at the limit at the last node: thrust in vacuum over the final mass (drag ~ 0 at 200 km)
-    assert m_f == pytest.approx(stage.thrust_vacuum_n / (AXIAL_LIMIT_G * G0), rel=1e-3)
+    assert m_f == pytest.approx(stage.total_thrust_vacuum_n / (AXIAL_LIMIT_G * G0), rel=1e-3)
     left = limited["propellant"]["second"]["margin"]
     assert left == pytest.approx(m_f - 10.0e3 - 4.0e3, rel=1e-6)
     _check_solved_mission(mission, limited)

@@ -59,6 +59,7 @@ def plan_against_vehicle(m) -> None:
                          "target")
     if len(transfer) > 1:
         raise ValueError("plan.phases: only one phase can end with end = 'transfer'")
+    _boosters(m)
     drops = {s for d in m.drops() for s in d.stages}
     for b in m.plan.branches:
         after = m.plan.names.index(b.after)
@@ -67,6 +68,26 @@ def plan_against_vehicle(m) -> None:
             raise ValueError(f"plan.branches.{b.name}: stage {b.stage!r} does not separate at "
                              f"the end of {b.after!r} (separations there: {sorted(here)}; "
                              f"anywhere: {sorted(drops)})")
+
+
+def _boosters(m) -> None:
+    """Every booster group named by a phase is the vehicle's, and every group burns; a group
+    burns beside one core stage (its propellant is counted apart from that stage's)."""
+    groups = [b.name for b in m.vehicle.boosters]
+    for i, p in enumerate(m.plan.phases):
+        for k, g in enumerate(p.boosters):
+            if g not in groups:
+                raise ValueError(f"plan.phases.{i}.boosters.{k}: {g!r} is not a booster group "
+                                 f"of the vehicle ({groups})")
+    for g in groups:
+        burns = m.plan.booster_phases(g)
+        if not burns:
+            raise ValueError(f"vehicle.boosters: group {g!r} never burns (no phase of "
+                             "plan.phases names it in boosters)")
+        cores = sorted({m.plan.phases[i].stage for i in burns})
+        if len(cores) > 1:
+            raise ValueError(f"plan.phases.{burns[0]}.boosters: group {g!r} burns beside "
+                             f"stages {cores}: a group burns beside one core stage")
 
 
 INCLINATION_MARGIN_DEG = 0.1
@@ -192,9 +213,8 @@ def start_and_site(m) -> None:
         raise ValueError("plan.phases.0: a start at rest on the pad needs the vertical "
                          "lift-off first (the 2D equations divide by the speed)")
     if not m.in_flight:
-        stage = m.vehicle.stage(first.stage)
         weight = m.vehicle.gross_mass_kg * m.planet.surface_gravity
-        thrust = stage.engine.thrust_n(SEA_LEVEL_PRESSURE)
+        thrust = m.liftoff_thrust_n()
         if not thrust > weight:
             raise ValueError(f"vehicle.stages.0: lift-off thrust {thrust / 1e3:.0f} kN does not "
                              f"exceed the weight {weight / 1e3:.0f} kN at the starting masses "
@@ -267,7 +287,8 @@ def flyable_delta_v(m) -> float:
             if load is None:
                 return math.inf
         above += s.dry_mass_kg + load
-    thrust = first.engine.thrust_n(SEA_LEVEL_PRESSURE)
+    above += sum(b.gross_mass_kg for b in v.boosters)
+    thrust = m.liftoff_thrust_n()
     most = thrust / (FLYABLE_LIFTOFF_THRUST_TO_WEIGHT * m.planet.surface_gravity) - above - \
         first.dry_mass_kg
     hi = first.propellant_mass_max_kg

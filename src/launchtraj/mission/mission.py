@@ -11,6 +11,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+import numpy as np
+
 from pydantic import Field, model_validator
 
 from launchtraj.constants import EARTH, G0, SEA_LEVEL_PRESSURE
@@ -26,16 +28,22 @@ from launchtraj.mission.target import (
     Target,
 )
 from launchtraj.mission.vehicle import Vehicle
+from launchtraj.physics import propulsion
+
+CLUSTER_QUANTITIES = ("isp", "mass_flow_max", "nozzle_exit_area", "engine_count",
+                      "reference_area")
+"""The engine quantities of a core stage and its boosters that a booster phase combines."""
 
 
 @dataclass(frozen=True)
 class Drop:
-    """Masses dropped at the end of ascent phase ``after`` (index): separated stages and/or
-    the fairing."""
+    """Masses dropped at the end of ascent phase ``after`` (index): separated stages, burned-out
+    booster groups and/or the fairing."""
 
     after: int
     stages: tuple[str, ...]
     fairing: bool
+    boosters: tuple[str, ...] = ()
 
 
 def _elements_radii(data):
@@ -71,7 +79,7 @@ class Mission(Section):
         "planet, gravity, atmosphere, aerodynamics"))
     plan: Plan = Field(description="the phases")
     objective: Objective = Field("min_propellant", description=(
-        "'min_propellant', 'min_gross_mass' or 'max_payload'"))
+        "'min_propellant', 'min_gross_mass', 'max_payload' or 'max_final_mass'"))
     path_constraints: PathConstraints = Field(default_factory=PathConstraints, description=(
         "limits held at every node"))
 
@@ -120,12 +128,34 @@ class Mission(Section):
                 last_burn[p.stage] = i
         final_stage = max(last_burn, key=last_burn.get)
         out = []
+        boosters = {g.name: self.plan.booster_phases(g.name)[-1] for g in self.vehicle.boosters
+                    if self.plan.booster_phases(g.name)}
         for i, p in enumerate(phases[:-1]):
             stages = tuple(s for s, j in last_burn.items() if j == i and s != final_stage)
             fairing = p.end == "fairing"
-            if stages or fairing:
-                out.append(Drop(i, stages, fairing))
+            groups = tuple(g for g, j in boosters.items() if j == i)
+            if stages or fairing or groups:
+                out.append(Drop(i, stages, fairing, groups))
         return tuple(out)
+
+    def phase_values(self, i: int, stages: dict | None = None,
+                     boosters: dict | None = None) -> dict:
+        """The ODE vehicle quantities ascent phase ``i`` flies with (``Stage.ode_values``):
+        its flying stage's, or with booster groups burning the equivalent engine of core and
+        boosters (``physics.propulsion.cluster``). ``stages`` / ``boosters`` ({name: values})
+        replace the mission's values (a sizing model's)."""
+        stage = self.flying_stage(i)
+        core = dict((stages or {}).get(stage.name) or stage.ode_values())
+        groups = self.plan.phases[i].boosters
+        if not groups:
+            return core
+        inputs = {q: np.array([core[q]]) for q in CLUSTER_QUANTITIES}
+        for g in groups:
+            vals = (boosters or {}).get(g) or self.vehicle.booster(g).ode_values()
+            inputs.update({f"{g}:{q}": np.array([vals[q]]) for q in CLUSTER_QUANTITIES})
+        out, _ = propulsion.cluster(inputs, False, {g: self.vehicle.booster(g).count
+                                                    for g in groups})
+        return {**core, **{q: float(v[0]) for q, v in out.items()}, "engine_count": 1.0}
 
     def ideal_delta_v(self) -> float:
         """Largest ideal (rocket-equation) delta-v of all stages [m/s]: at the propellant
@@ -138,19 +168,33 @@ class Mission(Section):
         total = 0.0
         for k in reversed(range(len(v.stages))):
             stage = v.stages[k]
+            # booster groups beside the stage: an upper bound (the ideal delta-v must not
+            # reject a feasible mission), their dry masses dropped at the start and all the
+            # propellant burned at the best exhaust speed
+            groups = [self.vehicle.booster(g) for g in {g for p in self.plan.phases_of(
+                stage.name) for g in p.boosters}]
+            boost = sum(b.count * b.propellant_mass_kg for b in groups)
+            isp = max([stage.engine.isp_vacuum_s] + [b.engine.isp_vacuum_s for b in groups])
             load = stage.propellant_mass_kg
             if stage.propellant_mass_free:
                 load = stage.propellant_bounds[1]
                 if load is None and (k > 0 or self.in_flight):
                     return math.inf
                 if load is None:
-                    liftoff = stage.engine.thrust_n(SEA_LEVEL_PRESSURE) / \
-                        self.planet.surface_gravity
-                    load = max(liftoff - above - stage.dry_mass_kg, 0.0)
+                    liftoff = self.liftoff_thrust_n() / self.planet.surface_gravity
+                    load = max(liftoff - above - stage.dry_mass_kg - sum(
+                        b.gross_mass_kg for b in groups), 0.0)
             mf = above + stage.dry_mass_kg
-            total += G0 * stage.engine.isp_vacuum_s * math.log((mf + load) / mf)
-            above = mf + load
+            total += G0 * isp * math.log((mf + load + boost) / mf)
+            above = mf + load + sum(b.gross_mass_kg for b in groups)
         return total
+
+    def liftoff_thrust_n(self) -> float:
+        """Sea-level thrust at lift-off [N]: the first phase's stage and booster groups."""
+        first = self.plan.phases[0]
+        thrust = self.vehicle.stage(first.stage).engine.thrust_n(SEA_LEVEL_PRESSURE)
+        return thrust + sum(self.vehicle.booster(g).count * self.vehicle.booster(
+            g).engine.thrust_n(SEA_LEVEL_PRESSURE) for g in first.boosters)
 
     def required_delta_v(self) -> float:
         """Delta-v to reach the target from the pad with no losses [m/s]

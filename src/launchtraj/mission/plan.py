@@ -21,8 +21,8 @@ from launchtraj.mission.design import LAW_PARAMETERS, DesignValue
 
 PhaseKind = Literal["vertical_liftoff", "linear_pitch_over", "exponential_decay",
                     "gravity_turn", "bilinear_tangent", "free_control", "coast"]
-EndKind = Literal["law", "altitude", "burnout", "duration", "free", "fairing", "apoapsis",
-                  "transfer", "orbit"]
+EndKind = Literal["law", "altitude", "burnout", "boosters", "duration", "free", "fairing",
+                  "apoapsis", "transfer", "orbit"]
 
 END_EVENTS = {
     "law": "the guidance law's own end: the lift-off altitude h_lo (vertical lift-off) or the "
@@ -30,6 +30,8 @@ END_EVENTS = {
     "altitude": "the altitude end_altitude_m (the seed's gravity turn ends at 50 km)",
     "burnout": "the burning stage's propellant load is used up (separation follows when a "
                "later phase burns another stage)",
+    "boosters": "the booster groups dropped here burn out (the group's burn time from its "
+                "ignition: propellant load over full-thrust mass flow); they are dropped",
     "duration": "a fixed duration duration_s",
     "free": "a free duration, set by the conditions of the later phases",
     "fairing": "the fairing jettison condition of vehicle.fairing; its mass is dropped",
@@ -61,6 +63,8 @@ class PhaseSpec(Section):
     name: str = Field(min_length=1, description="phase name (unique in the plan)")
     kind: PhaseKind = Field(description="guidance law, free control or coast")
     stage: str | None = Field(None, description="the stage that burns (none for a coast)")
+    boosters: list[str] = Field(default_factory=list, description=(
+        "booster groups (vehicle.boosters) burning beside the stage, at full thrust"))
     end: EndKind = Field(description="how the phase ends (END_EVENTS)")
     end_altitude_m: float | None = Field(None, gt=0.0, description="altitude of end = altitude")
     duration_s: float | None = Field(None, gt=0.0, description=(
@@ -111,6 +115,15 @@ class PhaseSpec(Section):
             raise ValueError(f"a {self.kind} phase ends by its law: end = 'law'")
         if self.end == "burnout" and self.kind == "coast":
             raise ValueError("a coast burns nothing: it cannot end at burnout")
+        if self.boosters and self.stage is None:
+            raise ValueError("boosters burn beside a stage: a coast cannot burn them")
+        if len(set(self.boosters)) != len(self.boosters):
+            raise ValueError(f"boosters: {self.boosters} names a group twice")
+        if self.end == "boosters" and not self.boosters:
+            raise ValueError("end = 'boosters' needs the booster groups that burn out: boosters")
+        if self.boosters and self.throttle == "free":
+            raise ValueError("throttle = 'free' throttles the core stage, and boosters burn at "
+                             "full thrust: not with boosters burning")
         for key, kind in KIND_OPTIONS.items():
             if key in self.model_fields_set and self.kind != kind:
                 raise ValueError(f"{key} applies to {kind} phases, not {self.kind}")
@@ -193,6 +206,23 @@ class Plan(Section):
         if self.phases[-1].end != "orbit":
             raise ValueError(f"the last ascent phase ({self.phases[-1].name!r}) must end on "
                              "the target: end = 'orbit'")
+        groups = {g for p in self.phases for g in p.boosters}
+        for g in sorted(groups):
+            burns = self.booster_phases(g)
+            if list(burns) != list(range(burns[0], burns[-1] + 1)):
+                raise ValueError(f"plan.phases: booster group {g!r} burns in phases {list(burns)}:"
+                                 " a group burns in consecutive phases")
+            if burns[-1] == len(self.phases) - 1:
+                raise ValueError(f"plan.phases.{burns[-1]}.boosters: booster group {g!r} is "
+                                 "dropped at burnout, before the last phase's end on the target")
+            if self.phases[burns[-1]].end != "boosters":
+                raise ValueError(f"plan.phases.{burns[-1]}.end: booster group {g!r} burns out "
+                                 "and is dropped at the end of this phase: end = 'boosters'")
+        for i, p in enumerate(self.phases):
+            if p.end == "boosters" and not any(self.booster_phases(g)[-1] == i
+                                               for g in p.boosters):
+                raise ValueError(f"plan.phases.{i}.end: 'boosters' but every group burning here "
+                                 "burns on in the next phase")
         ascent = [p.name for p in self.phases]
         for b in self.branches:
             if b.after not in ascent[:-1]:
@@ -231,3 +261,7 @@ class Plan(Section):
     def phases_of(self, stage: str) -> tuple[PhaseSpec, ...]:
         """The ascent phases in which ``stage`` burns, in order."""
         return tuple(p for p in self.phases if p.stage == stage)
+
+    def booster_phases(self, group: str) -> tuple[int, ...]:
+        """Indices of the ascent phases in which booster ``group`` burns, in order."""
+        return tuple(i for i, p in enumerate(self.phases) if group in p.boosters)

@@ -189,9 +189,11 @@ class PathConstraints(Section):
         "largest axial acceleration (thrust - drag) / mass, in g0"))
 
 
-Objective = Literal["min_propellant", "min_gross_mass", "max_payload"]
+Objective = Literal["min_propellant", "min_gross_mass", "max_payload", "max_final_mass"]
 OBJECTIVES = {
     "min_propellant": "minimum propellant loaded (free propellant loads, payload fixed)",
     "min_gross_mass": "minimum gross lift-off mass (free propellant loads, payload fixed)",
     "max_payload": "maximum payload mass (payload free)",
+    "max_final_mass": "maximum mass on the target orbit (payload and loads as given): the "
+                      "propellant the last stage has left",
 }

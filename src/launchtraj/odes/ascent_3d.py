@@ -14,7 +14,8 @@ class Ascent3DODE(om.Group):
     ``hold=True`` the heading is an input (a phase parameter) that the thrust holds by a
     lateral component (``physics.steering.heading_hold``), for the phases that start
     vertical. Pitch comes from the ``guidance`` component or is an input (a control);
-    ``yaw='free'`` adds the thrust azimuth ``yaw`` as an input (a control) instead of the
+    ``yaw='free'`` adds the thrust azimuth's offset from the velocity's, ``yaw_offset``, as
+    an input (a control) instead of the
     thrust in the velocity's vertical plane. Gravity: option ``gravity`` ('point_mass' or
     'j2'). Outputs for the orbit conditions: inertial_speed [m/s],
     inertial_flight_path_angle [rad], inertial_heading [rad], cos_inclination [-]
@@ -31,7 +32,8 @@ class Ascent3DODE(om.Group):
         self.options.declare("hold", types=bool, default=False,
                              desc="hold the heading (an input) by steering the thrust")
         self.options.declare("yaw", default="plane", values=("plane", "free"),
-                             desc="'free': the thrust azimuth is the input 'yaw'")
+                             desc="'free': the thrust azimuth offset is the input "
+                                  "'yaw_offset'")
 
     def setup(self):
         opts = {k: self.options[k] for k in self.options if k not in ("num_nodes", "hold")}

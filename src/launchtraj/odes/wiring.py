@@ -140,7 +140,7 @@ def ode_links(kind: str, nn: int, options: dict) -> list[Link]:
     angle of attack pitch - flight path. 'vertical_rise': seed eq 6.5's 1D rise.
     'ascent_3d': the spherical EOM (``physics.eom3d_spherical``) with the same pitch steering
     and the thrust in the vertical plane of the velocity (bank 0), or with ``options['yaw']``
-    'free' a ``yaw`` input too (``physics.steering.pitch_yaw``); 'ascent_3d_hold': the thrust
+    'free' a ``yaw_offset`` input too (``physics.steering.pitch_yaw``); 'ascent_3d_hold': the thrust
     also steered sideways to hold the heading, an input (``physics.steering.heading_hold``:
     the phases that start vertical, where the heading equation is singular). The 3D forms
     add the inertial velocity of the orbit conditions (``physics.insertion``).

@@ -27,6 +27,12 @@ PITCH_BOUNDS = (np.deg2rad(-90.0), np.deg2rad(90.0))
 """Pitch control bounds [rad]: thrust never points backwards nor past the local vertical."""
 
 
+YAW_OFFSET_LIMIT = 0.5 * np.pi
+"""Bound on the thrust's azimuth offset from the velocity's [rad]: a thrust pointing
+backwards in the horizontal is never useful in an ascent, and the bound keeps the control
+from winding through a full turn (``physics.steering``)."""
+
+
 def free_control_phase(estimate: PhaseEstimate, vehicle: dict, transcription="radau",
                        num_segments: int = 20, order: int = 3, planet: Planet = EARTH,
                        atmosphere: str = "standard", drag_table=None, segment_ends=None,
@@ -46,9 +52,10 @@ def free_control_phase(estimate: PhaseEstimate, vehicle: dict, transcription="ra
         seed vehicle, hence a non-zero default floor; ``throttle=False`` keeps the ODE's
         default of 1 (full throttle, as in the guidance-law phases).
 
-    yaw [rad] (only with ``yaw=True``, 3D ``ode='ascent_3d'``)
-        The thrust azimuth, clockwise from north, unbounded, continuity and rate continuity
-        enforced (a dogleg); without it the thrust stays in the velocity's vertical plane.
+    yaw_offset [rad] (only with ``yaw=True``, 3D ``ode='ascent_3d'``)
+        The thrust azimuth less the velocity's, clockwise, within +-``YAW_OFFSET_LIMIT``,
+        continuity and rate continuity enforced (a dogleg); without it the thrust stays in
+        the velocity's vertical plane.
 
     ``air``: extra ODE options (``atmosphere_options``, ``drag_coefficient``, ``gravity``);
     ``ode``: 'ascent_2d', 'ascent_3d' or 'ascent_3d_hold' (``phases.common.add_flight_ode``).
@@ -78,8 +85,9 @@ def free_control_phase(estimate: PhaseEstimate, vehicle: dict, transcription="ra
                           ref=1.0, continuity=True, rate_continuity=True,
                           targets=["throttle"])
     if yaw:
-        phase.add_control("yaw", units="rad", opt=True, ref=1.0, continuity=True,
-                          rate_continuity=True, targets=["yaw"])
+        phase.add_control("yaw_offset", units="rad", opt=True, lower=-YAW_OFFSET_LIMIT,
+                          upper=YAW_OFFSET_LIMIT, ref=1.0, continuity=True,
+                          rate_continuity=True, targets=["yaw_offset"])
     add_flight_timeseries(phase, ("angle_of_attack", "altitude", "dynamic_pressure", "thrust",
                                   "mass_flow"), ode)
     return phase

@@ -76,3 +76,58 @@ def sea_level_thrust_positive(isp, mass_flow_max, nozzle_exit_area, engine_count
         ("engine_count", engine_count), ("throttle", throttle), ("pressure", pressure))}
     out, _ = thrust(inputs, False)
     return bool(np.all(out["thrust"] > 0.0))
+
+
+def cluster(inputs, derivs, boosters):
+    """The core stage and its burning booster groups as one equivalent engine (engine count 1)
+    at one throttle, exact for the thrust of eq 6.22-6.24 summed over all engines:
+
+        mass_flow_max    = n_c mdot_c + sum_g N_g n_g mdot_g
+        isp              = (n_c mdot_c Isp_c + sum_g N_g n_g mdot_g Isp_g) / mass_flow_max
+        nozzle_exit_area = n_c A_c + sum_g N_g n_g A_g
+        reference_area   = S_c + sum_g N_g S_g
+
+    ``inputs``: the core's ``isp``, ``mass_flow_max``, ``nozzle_exit_area``, ``engine_count``,
+    ``reference_area`` and each group's ``<group>:<same>`` (per booster); ``boosters`` maps
+    each group to its booster count N_g (a structural integer, not an input)."""
+    terms = [("", 1.0)] + [(f"{g}:", float(n)) for g, n in boosters.items()]
+    flow = impulse = area = ref = 0.0
+    for prefix, count in terms:
+        n, m = inputs[prefix + "engine_count"], inputs[prefix + "mass_flow_max"]
+        flow = flow + count * n * m
+        impulse = impulse + count * n * m * inputs[prefix + "isp"]
+        area = area + count * n * inputs[prefix + "nozzle_exit_area"]
+        ref = ref + count * inputs[prefix + "reference_area"]
+    isp = impulse / flow
+    out = {"mass_flow_max": flow, "isp": isp, "nozzle_exit_area": area, "reference_area": ref}
+    if not derivs:
+        return out, None
+    jac = {}
+    for prefix, count in terms:
+        n, m = inputs[prefix + "engine_count"], inputs[prefix + "mass_flow_max"]
+        i_e, a_e = inputs[prefix + "isp"], inputs[prefix + "nozzle_exit_area"]
+        # d flow, d impulse per input; d isp = (d impulse - isp d flow) / flow
+        for wrt, d_flow, d_imp in ((prefix + "engine_count", count * m, count * m * i_e),
+                                   (prefix + "mass_flow_max", count * n, count * n * i_e)):
+            jac["mass_flow_max", wrt] = d_flow
+            jac["isp", wrt] = (d_imp - isp * d_flow) / flow
+        jac["isp", prefix + "isp"] = count * n * m / flow
+        jac["nozzle_exit_area", prefix + "engine_count"] = count * a_e
+        jac["nozzle_exit_area", prefix + "nozzle_exit_area"] = count * n
+        jac["reference_area", prefix + "reference_area"] = count
+    return out, jac
+
+
+def burnout_error(inputs, derivs):
+    """A booster burns out at full thrust after t_b = load / (n mdot):
+    burnout_error = (burnout_time - ignition_time) - propellant_mass / (engine_count
+    mass_flow_max), zero when the phases it burns through last exactly t_b."""
+    load, n, m = inputs["propellant_mass"], inputs["engine_count"], inputs["mass_flow_max"]
+    t_b = load / (n * m)
+    out = {"burnout_error": inputs["burnout_time"] - inputs["ignition_time"] - t_b}
+    if not derivs:
+        return out, None
+    return out, {("burnout_error", "burnout_time"): 1.0, ("burnout_error", "ignition_time"): -1.0,
+                 ("burnout_error", "propellant_mass"): -1.0 / (n * m),
+                 ("burnout_error", "engine_count"): t_b / n,
+                 ("burnout_error", "mass_flow_max"): t_b / m}

@@ -6,16 +6,19 @@ flight-path angle (``force_normal``) and horizontal to the right, towards increa
 (``force_lateral``). Three steering parametrizations produce them:
 
 pitch / yaw
-    Thrust axis at elevation ``pitch`` above the local horizontal and azimuth ``yaw`` clockwise
-    from north. With d = yaw - heading, its direction cosines in the wind frame are::
+    Thrust axis at elevation ``pitch`` above the local horizontal and azimuth heading + d
+    (``yaw_offset`` d, clockwise, from the velocity's azimuth). Its direction cosines in the
+    wind frame are::
 
         u_along   = cos(pitch) cos(gam) cos(d) + sin(pitch) sin(gam)
         u_normal  = sin(pitch) cos(gam) - cos(pitch) sin(gam) cos(d)
         u_lateral = cos(pitch) sin(d)
 
     Lift acts along the normal axis only (signed, as in seed eq 6.4): exact when the thrust axis
-    lies in the vertical plane of the velocity (yaw = heading), the case of the seed's guidance
-    laws; with a yaw offset the aerodynamic side force is neglected.
+    lies in the vertical plane of the velocity (d = 0), the case of the seed's guidance laws;
+    with a yaw offset the aerodynamic side force is neglected. The offset, not the absolute
+    azimuth, is the control: bounded to +-90 deg it cannot wind through a full turn (an
+    absolute thrust azimuth did, in a GTO ascent, to a local optimum 10 % short).
 
 angle of attack / bank
     Thrust at total angle of attack ``angle_of_attack`` from the velocity, the plane of thrust and
@@ -57,7 +60,7 @@ def pitch_yaw(inputs, derivs):
     lift = inputs["lift"]
     th = inputs["pitch"]
     gam = inputs["flight_path_angle"]
-    d = inputs["yaw"] - inputs["heading"]
+    d = inputs["yaw_offset"]
     st, ct = np.sin(th), np.cos(th)
     sg, cg = np.sin(gam), np.cos(gam)
     sd, cd = np.sin(d), np.cos(d)
@@ -80,18 +83,15 @@ def pitch_yaw(inputs, derivs):
         ("force_along", "drag"): -one,
         ("force_along", "pitch"): thrust * (-st * cg * cd + ct * sg),
         ("force_along", "flight_path_angle"): thrust * (-ct * sg * cd + st * cg),
-        ("force_along", "yaw"): da_dd,
-        ("force_along", "heading"): -da_dd,
+        ("force_along", "yaw_offset"): da_dd,
         ("force_normal", "thrust"): u_n,
         ("force_normal", "lift"): one,
         ("force_normal", "pitch"): thrust * (ct * cg + st * sg * cd),
         ("force_normal", "flight_path_angle"): thrust * (-st * sg - ct * cg * cd),
-        ("force_normal", "yaw"): dn_dd,
-        ("force_normal", "heading"): -dn_dd,
+        ("force_normal", "yaw_offset"): dn_dd,
         ("force_lateral", "thrust"): u_l,
         ("force_lateral", "pitch"): -thrust * st * sd,
-        ("force_lateral", "yaw"): dl_dd,
-        ("force_lateral", "heading"): -dl_dd,
+        ("force_lateral", "yaw_offset"): dl_dd,
     }
     return out, jac
 

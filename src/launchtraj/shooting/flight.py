@@ -162,33 +162,40 @@ def stage_rhs(mission, values: dict, coast: bool = False) -> AscentRHS:
 def vehicle_values(mission) -> dict:
     """The vehicle quantities a propagation flies with: per stage its ODE values
     (``Stage.ode_values``) plus ``dry_mass`` and ``propellant_mass`` [kg]; ``payload_mass``,
-    ``fairing_mass`` [kg]. A model's own values (an MDAO sizing model's) replace these through
+    ``fairing_mass`` [kg]; per booster group the same (one booster's). A model's own values (an MDAO sizing model's) replace these through
     ``values=`` of ``guess_flight`` / ``propagate_mission``."""
     v = mission.vehicle
     stages = {s.name: {**s.ode_values(), "dry_mass": s.dry_mass_kg,
                        "propellant_mass": s.propellant_mass_kg} for s in v.stages}
-    return {"stages": stages, "payload_mass": v.payload_mass_kg,
+    boosters = {b.name: {**b.ode_values(), "dry_mass": b.dry_mass_kg,
+                         "propellant_mass": b.propellant_mass_kg} for b in v.boosters}
+    return {"stages": stages, "boosters": boosters, "payload_mass": v.payload_mass_kg,
             "fairing_mass": v.fairing.mass_kg if v.fairing else 0.0}
 
 
 def guess_flight(mission, rtol: float = 1e-8, values: dict | None = None) -> MissionFlight:
     """The propagation that seeds a mission's collocation (module docstring).
 
-    When the plan has a pitch-over whose angle the mission leaves to the default and a stage
-    separates, the angle is chosen (bisection within its bounds) so that the flight-path angle
+    When the plan has a pitch-over (a linear pitch-over whose angle the mission leaves to the
+    default, or a free-control phase after the lift-off) and a stage separates, the angle is chosen (bisection within its bounds) so that the flight-path angle
     at the first separation is ``SEPARATION_FLIGHT_PATH_ANGLE``: the seed's 1.77 deg suits the
     seed vehicle's thrust-to-weight only, and a lofted first stage leaves an upper stage no
     propellant to reach orbit with.
     """
-    lpo = [p for p in mission.plan.phases if p.kind == "linear_pitch_over"]
+    phases = mission.plan.phases
+    lpo = [p for p in phases if p.kind == "linear_pitch_over"]
     drops = [d for d in mission.drops() if d.stages]
     given = lpo and (lpo[0].design.get("delta_theta_lpo_deg") is not None
                      and lpo[0].design["delta_theta_lpo_deg"].value is not None)
-    if not lpo or given or not drops:
+    # a free-control phase right after the lift-off is guessed with the same pitch-over
+    free_pitch_over = len(phases) > 1 and phases[0].kind == "vertical_liftoff" and \
+        phases[1].kind == "free_control"
+    if not (lpo or free_pitch_over) or given or not drops:
         return propagate_mission(mission, rtol, values=values)
     stop = drops[0].after
     target = math.radians(SEPARATION_FLIGHT_PATH_ANGLE)
-    _, lo, hi, _ = resolved("delta_theta_lpo_deg", lpo[0].design.get("delta_theta_lpo_deg"))
+    _, lo, hi, _ = resolved("delta_theta_lpo_deg",
+                            lpo[0].design.get("delta_theta_lpo_deg") if lpo else None)
     for _ in range(12):
         mid = 0.5 * (lo + hi)
         f = propagate_mission(mission, rtol, lpo=mid, stop_after=stop, values=values)
@@ -208,10 +215,15 @@ def propagate_mission(mission, rtol: float = 1e-8, lpo: float | None = None,
     names = FULL_STATES[mission.plan.dimensions]
     ix = {n: k for k, n in enumerate(names)}
     vals = values or vehicle_values(mission)
-    sv = vals["stages"]
-    left = {name: sv[name]["propellant_mass"] for name in sv}
+    sv, bv = vals["stages"], vals.get("boosters", {})
+    count = {b.name: b.count for b in mission.vehicle.boosters}
+    left = {name: x["propellant_mass"] for name, x in (*sv.items(), *bv.items())}
     glow = vals["payload_mass"] + vals["fairing_mass"] + sum(
-        x["dry_mass"] + x["propellant_mass"] for x in sv.values())
+        x["dry_mass"] + x["propellant_mass"] for x in sv.values()) + sum(
+        count[g] * (x["dry_mass"] + x["propellant_mass"]) for g, x in bv.items())
+    # full-thrust mass flow of one booster of each group, and when each group burns out
+    booster_flow = {g: x["engine_count"] * x["mass_flow_max"] for g, x in bv.items()}
+    burnout = {}
     drops = {d.after: d for d in mission.drops()}
     flight = MissionFlight({})
     y = initial_state(mission, glow)
@@ -235,9 +247,15 @@ def propagate_mission(mission, rtol: float = 1e-8, lpo: float | None = None,
             continue
         coast = spec.kind == "coast"
         stage = mission.flying_stage(i)
-        rhs = stage_rhs(mission, sv[stage.name], coast)
-        mdot = -rhs.mass_rate
+        rhs = stage_rhs(mission, mission.phase_values(i, sv, bv), coast)
+        core = sv[stage.name]
+        mdot = core["engine_count"] * core["mass_flow_max"]
         t_burnout = t + left[stage.name] / mdot if not coast and mdot > 0 else math.inf
+        for g in spec.boosters:
+            burnout.setdefault(g, t + left[g] / booster_flow[g])
+        if spec.end == "boosters":  # the groups dropped here burn out (plan checks)
+            t_burnout = min([t_burnout] + [burnout[g] for g in spec.boosters
+                                           if mission.plan.booster_phases(g)[-1] == i])
         events, t_stop = end_events(mission, spec, rhs, t, t_burnout, ix)
         ode = mission.plan.ode(i)
 
@@ -257,7 +275,12 @@ def propagate_mission(mission, rtol: float = 1e-8, lpo: float | None = None,
                 break
         last_pitch = float(flown.pitch(t)[0])
         if not coast:
-            left[stage.name] -= flown.pieces[0].states[ix["mass"], 0] - y[ix["mass"]]
+            t_burn = t - flown.pieces[0].t[0]
+            boosted = 0.0
+            for g in spec.boosters:
+                left[g] -= booster_flow[g] * t_burn
+                boosted += count[g] * booster_flow[g] * t_burn
+            left[stage.name] -= flown.pieces[0].states[ix["mass"], 0] - y[ix["mass"]] - boosted
         needs_event = spec.end in ("altitude", "fairing", "apoapsis", "transfer") or \
             spec.kind == "vertical_liftoff"
         if needs_event and not ended and not flight.failure:
@@ -267,6 +290,7 @@ def propagate_mission(mission, rtol: float = 1e-8, lpo: float | None = None,
         if i in drops:
             d = drops[i]
             y[ix["mass"]] -= sum(sv[s]["dry_mass"] + left[s] for s in d.stages)
+            y[ix["mass"]] -= sum(count[g] * (bv[g]["dry_mass"] + left[g]) for g in d.boosters)
             if d.fairing:
                 y[ix["mass"]] -= vals["fairing_mass"]
     return flight

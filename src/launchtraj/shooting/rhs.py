@@ -196,7 +196,8 @@ class AscentRHS:
                 yaw=None):
         """f(t, y) of ODE ``form`` ('ascent_2d', 'ascent_3d', 'ascent_3d_hold'), y its states
         (``STATES[form]``), with ``pitch(t, fpa)`` [rad], an optional ``throttle(t)``, the
-        held ``heading`` [rad] of the hold form and an optional thrust azimuth ``yaw(t)``."""
+        held ``heading`` [rad] of the hold form and an optional thrust azimuth offset from the
+        velocity's ``yaw(t)`` [rad]."""
         if form == "ascent_2d" and yaw is None:
             return self.planar_steered(pitch, throttle)
         chain = self.chain(form, "plane" if yaw is None else "free")
@@ -213,7 +214,7 @@ class AscentRHS:
             if throttle is not None:
                 values["throttle"] = _a(throttle(t))
             if yaw is not None:
-                values["yaw"] = _a(yaw(t))
+                values["yaw_offset"] = _a(yaw(t))
             return chain.rates(values)
 
         return f

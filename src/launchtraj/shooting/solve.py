@@ -86,9 +86,12 @@ def problems(mission) -> list[tuple[str, str]]:
     if mission.vehicle.fairing is not None:
         out.append(("vehicle.fairing", "single shooting has no fairing jettison (no phase ends "
                     "with end = 'fairing'): remove the fairing or use method = 'collocation'"))
-    if mission.objective == "max_payload":
+    if mission.objective in ("max_payload", "max_final_mass"):
         out.append(("objective", "single shooting minimizes the propellant load (seed eq "
-                    "6.33): 'min_propellant' or 'min_gross_mass', not 'max_payload'"))
+                    f"6.33): 'min_propellant' or 'min_gross_mass', not {mission.objective!r}"))
+    if mission.vehicle.boosters:
+        out.append(("vehicle.boosters", "single shooting flies one stage without boosters: "
+                    "use method = 'collocation'"))
     stage = mission.vehicle.stages[0]
     if not stage.propellant_mass_free:
         out.append(("vehicle.stages[0].propellant_mass_free", "single shooting optimizes the "

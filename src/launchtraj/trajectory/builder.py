@@ -16,6 +16,7 @@ import dymos as dm
 import numpy as np
 
 from launchtraj.mission.design import resolved
+from launchtraj.mission.mission import CLUSTER_QUANTITIES
 from launchtraj.mission.orbits import final_target, free_insertion, launch_azimuth
 from launchtraj.odes.wiring import FULL_STATES, STATES
 from launchtraj.phases.builders import PHASE_BUILDERS
@@ -113,7 +114,7 @@ def _make_phase(mission, i, spec, estimate, transcription, order, segments_facto
     n = max(1, int(round(spec.num_segments * segments_factor)))
     ends = None if spec.segment_cluster == 1.0 else clustered_segment_ends(n,
                                                                          spec.segment_cluster)
-    values = mission.flying_stage(i).ode_values()
+    values = mission.phase_values(i)
     if spec.kind == "free_control":
         stage = mission.vehicle.stage(spec.stage)
         return free_control_phase(estimate, values, num_segments=n, segment_ends=ends,
@@ -156,19 +157,40 @@ def build_trajectory(mission, flight, transcription="radau", order: int = 3,
     return traj
 
 
+def phase_parameter(mission, i: int, quantity: str) -> str:
+    """Trajectory parameter that feeds vehicle ``quantity`` to ascent phase ``i``: its flying
+    stage's, or, for the engine and area quantities of a phase with boosters burning, the
+    phase's own ``cluster_<phase>_<quantity>`` (the equivalent engine of
+    ``physics.propulsion.cluster``, which ``trajectory.boosters`` computes in the group)."""
+    spec = mission.plan.phases[i]
+    if spec.boosters and quantity in CLUSTER_QUANTITIES:
+        return f"cluster_{spec.name}_{quantity}"
+    return stage_parameter(mission.flying_stage(i).name, quantity)
+
+
 def _vehicle_parameters(traj, mission):
     specs = mission.plan.phases
     for stage in mission.vehicle.stages:
         values = stage.ode_values()
         for q, units in VEHICLE_PARAMETERS.items():
+            name = stage_parameter(stage.name, q)
             targets = {}
             for i, spec in enumerate(specs):
-                if spec.stage == stage.name or (spec.kind == "coast" and q in AERO_PARAMETERS
-                                                and mission.flying_stage(i).name == stage.name):
+                if phase_parameter(mission, i, q) == name and (
+                        spec.stage == stage.name or q in AERO_PARAMETERS):
                     targets[spec.name] = q
-            traj.add_parameter(stage_parameter(stage.name, q), val=values[q], units=units,
-                               opt=False, static_target=True, targets=targets,
+            traj.add_parameter(name, val=values[q], units=units, opt=False,
+                               static_target=True, targets=targets,
                                desc=f"{q} of stage {stage.name}")
+    for i, spec in enumerate(specs):
+        if not spec.boosters:
+            continue
+        values = mission.phase_values(i)
+        for q in CLUSTER_QUANTITIES:
+            traj.add_parameter(phase_parameter(mission, i, q), val=values[q],
+                               units=VEHICLE_PARAMETERS[q], opt=False, static_target=True,
+                               targets={spec.name: q},
+                               desc=f"{q} of the core and boosters burning in {spec.name}")
 
 
 def _start(phase, mission, estimate):

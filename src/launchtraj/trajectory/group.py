@@ -32,6 +32,7 @@ import openmdao.api as om
 from launchtraj.mission.orbits import impulsive_delta_v
 from launchtraj.phases.common import VEHICLE_PARAMETERS
 from launchtraj.shooting.flight import guess_flight
+from launchtraj.trajectory.boosters import add_booster_burnout, add_booster_propulsion
 from launchtraj.trajectory.builder import build_trajectory, stage_parameter
 from launchtraj.trajectory.mass_budget import MassBudgetComp, stage_input
 from launchtraj.trajectory.orbit_conditions import add_orbit_conditions
@@ -39,7 +40,8 @@ from launchtraj.trajectory.outputs import FlightFiguresComp, timeseries_length
 
 OBJECTIVES = {"min_propellant": ("total_propellant_mass", 1.0e5),
               "min_gross_mass": ("gross_liftoff_mass", 1.0e5),
-              "max_payload": ("delivered_payload_mass", -1.0e4)}
+              "max_payload": ("delivered_payload_mass", -1.0e4),
+              "max_final_mass": ("final_mass", -1.0e4)}
 """Objective -> (output, ref): a negative ref maximizes."""
 
 
@@ -69,15 +71,19 @@ class MissionTrajectoryGroup(om.Group):
         stages = [s.name for s in m.vehicle.stages]
         promotes = [(f"parameters:{stage_parameter(s, q)}", stage_input(s, q))
                     for s in stages for q in VEHICLE_PARAMETERS]
+        add_booster_propulsion(self, m)
         self.add_subsystem("traj", traj, promotes_inputs=promotes)
         names = list(m.plan.names)
         burns = {s: [p.name for p in m.plan.phases_of(s)] for s in stages}
-        drops = [(d.after, d.stages, d.fairing) for d in m.drops()]
+        drops = [(d.after, d.stages, d.fairing, d.boosters) for d in m.drops()]
         fairing = m.vehicle.fairing is not None
         dv = impulsive_delta_v(m)
         last_stage = [p.stage for p in m.plan.phases if p.stage][-1]
+        add_booster_burnout(self, m, traj)
+        boosters = {g.name: (g.count, m.plan.phases[m.plan.booster_phases(g.name)[0]].stage)
+                    for g in m.vehicle.boosters}
         self.add_subsystem("mass_budget", MassBudgetComp(
-            phases=names, burns=burns, drops=drops, fairing=fairing,
+            phases=names, burns=burns, boosters=boosters, drops=drops, fairing=fairing,
             circularization_delta_v=float(dv), circularization_stage=last_stage),
             promotes_inputs=["*:dry_mass", "*:propellant_mass", "payload_mass",
                              *(["fairing_mass"] if fairing else []),
@@ -135,6 +141,12 @@ class MissionTrajectoryGroup(om.Group):
                                     units="kg")
             self.set_input_defaults(stage_input(stage.name, "propellant_mass"),
                                     val=stage.propellant_mass_kg, units="kg")
+        for group in m.vehicle.boosters:
+            values = {**group.ode_values(), "dry_mass": group.dry_mass_kg,
+                      "propellant_mass": group.propellant_mass_kg}
+            for q, val in values.items():
+                units = {**VEHICLE_PARAMETERS, "dry_mass": "kg", "propellant_mass": "kg"}[q]
+                self.set_input_defaults(stage_input(group.name, q), val=val, units=units)
         self.set_input_defaults("payload_mass", val=m.vehicle.payload_mass_kg, units="kg")
         if m.vehicle.fairing is not None:
             self.set_input_defaults("fairing_mass", val=m.vehicle.fairing.mass_kg, units="kg")

@@ -56,7 +56,7 @@ def set_flight_guess(traj, mission, flight) -> None:
         if spec.kind == "free_control":
             _set_control(phase, "pitch", flown.pitch(t), t)
             if spec.yaw == "free":  # the guess flies the thrust in the velocity's plane
-                _set_control(phase, "yaw", y[row["heading"]], t)
+                _set_control(phase, "yaw_offset", np.zeros_like(t), t)
             if spec.throttle == "free":
                 _set_control(phase, "throttle", np.ones_like(t), t)
         # a phase the propagation did not fly (after a failure: a stand-still estimate) has

@@ -32,8 +32,12 @@ from launchtraj.trajectory.outputs import timeseries_length
 SPHERICAL = ("time", "radius", "longitude", "latitude", "speed", "flight_path_angle", "heading")
 
 
-INVARIANT_REFS = {"specific_energy": 1.0e3, "angular_momentum": 1.0e4}
-"""Constraint refs [m^2/s^2, m^2/s] of a free insertion's invariants (of ~3e7 and ~5e10)."""
+INVARIANT_REFS = {"specific_energy": 1.0e5, "angular_momentum": 1.0e7}
+"""Constraint refs [m^2/s^2, m^2/s] of a free insertion's invariants (of ~3e7 and ~5e10): the
+changes that the perigee insertion's refs (1 km of radius, 10 m/s of speed) make in them,
+dE = v dv + mu / r^2 dr ~ 1e5 and dh = v dr + r dv ~ 7e7, so that neither form weighs the
+orbit more than the other. With 1e3 / 1e4 the Delta III-like GTO ascent started 9e5 (scaled)
+from feasibility and stopped locally infeasible."""
 
 
 def conditions(mission) -> list[tuple[str, str, float]]:

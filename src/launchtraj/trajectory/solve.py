@@ -259,10 +259,13 @@ def _drops(prob, mission) -> list[dict]:
         for s in d.stages:
             mass += (_val(prob, f"{s}:dry_mass") + _val(prob, f"{s}:propellant_mass")
                      - _val(prob, f"{s}:propellant_used"))
+        for g in d.boosters:  # dropped empty (the burnout constraint)
+            mass += mission.vehicle.booster(g).count * _val(prob, f"{g}:dry_mass")
         if d.fairing:
             mass += _val(prob, "fairing_mass")
         m_end = _val(prob, f"traj.{names[d.after]}.timeseries.mass", -1)
         m_next = _val(prob, f"traj.{names[d.after + 1]}.timeseries.mass", 0)
-        out.append({"after": names[d.after], "stages": list(d.stages), "fairing": d.fairing,
+        out.append({"after": names[d.after], "stages": list(d.stages),
+                    "boosters": list(d.boosters), "fairing": d.fairing,
                     "dropped_mass": mass, "mass_step": m_end - m_next})
     return out

@@ -19,9 +19,11 @@ from scipy.integrate import solve_ivp
 from scipy.interpolate import make_interp_spline
 
 from launchtraj.odes.wiring import FULL_STATES, STATES
+from launchtraj.phases.common import VEHICLE_PARAMETERS
 from launchtraj.physics import frames, orbit
 from launchtraj.shooting.flight import VERTICAL, Form, stage_rhs
 from launchtraj.shooting.rhs import PitchLaw
+from launchtraj.trajectory.builder import phase_parameter
 
 
 def planar_orbit(final: dict, planet) -> dict:
@@ -70,7 +72,7 @@ def _steering(prob, spec, ts, t0, duration):
         if spec.throttle == "free":
             throttle = _spline(t, _series(prob, f"{ts}.throttle"))
         if spec.yaw == "free":
-            yaw = _spline(t, _series(prob, f"{ts}.yaw"))
+            yaw = _spline(t, _series(prob, f"{ts}.yaw_offset"))
         return (lambda tt, phi: np.atleast_1d(pitch(tt)) + 0.0 * phi), throttle, yaw
     law = "gravity_turn" if spec.kind == "coast" else spec.kind
     params = {}
@@ -112,9 +114,9 @@ def verify_flight(prob, mission, rtol: float = 1e-10) -> dict:
     per_phase, histories, nfev = {}, {}, 0
     for i, spec in enumerate(mission.plan.phases):
         ts = f"traj.{spec.name}.timeseries"
-        stage = mission.flying_stage(i)
-        values = {q: float(_series(prob, f"{stage.name}:{q}")[0])
-                  for q in stage.ode_values()}
+        values = {q: float(_series(prob, "traj.parameter_vals:"
+                                   f"{phase_parameter(mission, i, q)}")[0])
+                  for q in VEHICLE_PARAMETERS}
         rhs = stage_rhs(mission, values, spec.kind == "coast")
         t = _series(prob, f"{ts}.time")
         t0, t1 = float(t[0]), float(t[-1])

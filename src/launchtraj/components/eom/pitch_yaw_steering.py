@@ -13,8 +13,8 @@ _FORCES = (
 
 
 class PitchYawSteeringComp(KernelComponent):
-    """Thrust at elevation ``pitch`` and azimuth ``yaw`` (clockwise from north); lift along the
-    normal axis only (exact for yaw = heading). See ``physics/steering.py``.
+    """Thrust at elevation ``pitch`` and azimuth heading + ``yaw_offset``; lift along the normal
+    axis only (exact for a zero offset). See ``physics/steering.py``.
     """
 
     inputs = (
@@ -22,10 +22,10 @@ class PitchYawSteeringComp(KernelComponent):
         Var("drag", "N", "drag, opposite to the relative velocity", val=1.0e4),
         Var("lift", "N", "signed lift along the normal axis", val=1.0e3),
         Var("pitch", "rad", "thrust axis angle above the local horizontal", val=0.35),
-        Var("yaw", "rad", "thrust axis azimuth, clockwise from north", val=1.3),
+        Var("yaw_offset", "rad", "thrust axis azimuth less the velocity's, clockwise",
+            val=0.1),
         Var("flight_path_angle", "rad", "relative velocity angle above the local horizontal",
             val=0.3),
-        Var("heading", "rad", "relative velocity azimuth, clockwise from north", val=1.2),
     )
     outputs = _FORCES
 

@@ -1,1 +1,1 @@
-"""Propulsion components: thrust and mass flow."""
+"""Propulsion components: thrust, mass flow, and core-plus-booster clusters."""
