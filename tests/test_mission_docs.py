@@ -42,13 +42,19 @@ def test_tables_in_docs_are_generated_from_the_model():
         "mission-tables markers")
 
 
-def test_example_in_docs_loads():
+EXAMPLES_IN_DOCS = {"tsto_2d/tsto_2d.toml": ["first", "second"],
+                    "delta3_gto/delta3_gto.toml": ["core", "upper"]}
+"""The complete example files docs/config.md shows, in order, and their stages."""
+
+
+def test_examples_in_docs_are_the_example_files_and_load():
     blocks = re.findall(r"```toml\n(.*?)```", _section(), flags=re.S)
-    assert len(blocks) == 1
-    example = ROOT / "examples" / "tsto_2d" / "tsto_2d.toml"
-    assert blocks[0] == example.read_text(encoding="utf-8")
-    mf = loads(blocks[0], "docs/config.md", base_dir=example.parent)
-    assert [s.name for s in mf.mission.vehicle.stages] == ["first", "second"]
+    assert len(blocks) == len(EXAMPLES_IN_DOCS)
+    for block, (path, stages) in zip(blocks, EXAMPLES_IN_DOCS.items()):
+        example = ROOT / "examples" / path
+        assert block == example.read_text(encoding="utf-8")
+        mf = loads(block, "docs/config.md", base_dir=example.parent)
+        assert [s.name for s in mf.mission.vehicle.stages] == stages
 
 
 def test_every_field_of_every_section_is_documented():

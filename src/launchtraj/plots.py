@@ -4,7 +4,8 @@ A *history* is a dict of 1D arrays keyed by ``time`` and quantity names (SI unit
 rad):
 
 - the quantities of ``TIME_PANELS`` (``altitude``, ``speed``, ``flight_path_angle``,
-  ``heading`` (3D, clockwise from north), ``pitch``, ``angle_of_attack``, ``mass``, ``thrust``,
+  ``heading`` (3D, clockwise from north), ``pitch``, ``yaw_offset`` (3D free yaw: the thrust
+  azimuth less the heading), ``angle_of_attack``, ``mass``, ``thrust``,
   ``axial_acceleration`` [m/s^2], ``dynamic_pressure``, ``throttle``), each optional;
 - ``drag`` [N] (optional): without ``axial_acceleration``, the plot computes it as
   (thrust - drag) / mass;
@@ -46,6 +47,7 @@ TIME_PANELS = {
     "flight_path_angle": ("flight-path angle [deg]", DEG),
     "heading": ("heading [deg]", DEG),
     "pitch": ("pitch [deg]", DEG),
+    "yaw_offset": ("thrust azimuth - heading [deg]", DEG),
     "angle_of_attack": ("angle of attack [deg]", DEG),
     "mass": ("mass [t]", 1e-3),
     "thrust": ("thrust [kN]", 1e-3),
@@ -60,7 +62,7 @@ GROUND_TRACK_PANEL = "ground_track"  # latitude [deg] against longitude [deg], a
 # Timeseries ``collocation_history`` reads from each phase when the phase has them.
 TIMESERIES = ("altitude", "speed", "flight_path_angle", "pitch", "angle_of_attack", "mass",
               "thrust", "dynamic_pressure", "throttle", "longitude", "axial_acceleration",
-              "drag", "latitude", "heading")
+              "drag", "latitude", "heading", "yaw_offset")
 
 # Held by a phase without them (the vertical rise, at the launch site, on the launch azimuth):
 # the value at the start of the next phase that has one.
@@ -153,6 +155,8 @@ def _phase_values(name, time, values, planet_radius):
         return values["pitch"] - values["flight_path_angle"]
     if name == "angle_of_attack" and "flight_path_angle" not in values:
         return np.zeros_like(time)  # vertical rise: pitch = flight-path angle = 90 deg
+    if name == "yaw_offset":
+        return np.zeros_like(time)  # no yaw control: the thrust in the velocity's plane
     if "held_" + name in values:
         return np.full_like(time, values["held_" + name])
     if name in _HELD and (name == "throttle" or "flight_path_angle" not in values):

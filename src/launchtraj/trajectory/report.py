@@ -73,7 +73,8 @@ def summary(result: dict, mission) -> dict:
         "objective": {"name": result["objective"][0], "value": result["objective"][1]},
         "gross_liftoff_mass_kg": result["gross_liftoff_mass"],
         "payload_mass_kg": result["payload_mass"],
-        "propellant_kg": result["propellant"], "final": final,
+        "propellant_kg": result["propellant"], "boosters": result.get("boosters", {}),
+        "final": final,
         "final_errors": result["final_errors"], "orbit": result["orbit"],
         "max_dynamic_pressure_pa": result["max_dynamic_pressure"],
         "max_axial_acceleration_g": (None if result["max_axial_acceleration"] is None
@@ -108,6 +109,10 @@ def report_text(s: dict) -> str:
     for stage, p in s["propellant_kg"].items():
         lines.append(f"  stage {stage}: propellant load {p['load']:.1f} kg, burned "
                      f"{p['used']:.1f} kg")
+    for group, b in s["boosters"].items():
+        lines.append(f"  boosters {group}: {b['count']} x {b['load']:.1f} kg burned from "
+                     f"{b['ignition_time']:.2f} s, {b['count']} x {b['dry_mass']:.1f} kg dropped "
+                     f"at {b['drop_time']:.2f} s")
     if s["converged"]:
         orb = s["orbit"]
         inc = orb.get("inclination_deg")
@@ -141,6 +146,7 @@ def history(result: dict, mission) -> dict:
     for d in result["drops"]:
         t = result["phases"][d["after"]]["t_end"]
         what = ", ".join([f"separation {s}" for s in d["stages"]] +
+                         [f"{g} dropped" for g in d.get("boosters", ())] +
                          (["fairing"] if d["fairing"] else []))
         events.append((what, t))
     hist["events"] = events

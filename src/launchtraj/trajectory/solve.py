@@ -157,7 +157,7 @@ def solve(mission, transcription="radau", order: int = 3, segments_factor: float
         "payload_mass": _val(prob, "payload_mass"), "propellant": propellant,
         "final": final, "final_errors": errors,
         "orbit": orbit, "phases": phases,
-        "drops": _drops(prob, mission),
+        "drops": _drops(prob, mission), "boosters": _boosters(prob, mission, phases),
         "max_dynamic_pressure": _series_max(prob, mission, "dynamic_pressure"),
         "max_axial_acceleration": _series_max(prob, mission, "axial_acceleration"),
         "max_q_alpha": _series_max(prob, mission, "dynamic_pressure_angle_of_attack", True),
@@ -268,4 +268,19 @@ def _drops(prob, mission) -> list[dict]:
         out.append({"after": names[d.after], "stages": list(d.stages),
                     "boosters": list(d.boosters), "fairing": d.fairing,
                     "dropped_mass": mass, "mass_step": m_end - m_next})
+    return out
+
+
+def _boosters(prob, mission, phases) -> dict:
+    """Per booster group: count, per-booster load [kg], ignition and drop times [s] and the
+    burnout error (drop time - ignition - burn time, zero when converged)."""
+    out = {}
+    for g in mission.vehicle.boosters:
+        burns = mission.plan.booster_phases(g.name)
+        first, last = (mission.plan.phases[k].name for k in (burns[0], burns[-1]))
+        out[g.name] = {"count": g.count, "load": _val(prob, f"{g.name}:propellant_mass"),
+                       "dry_mass": _val(prob, f"{g.name}:dry_mass"),
+                       "ignition_time": phases[first]["t_start"],
+                       "drop_time": phases[last]["t_end"],
+                       "burnout_error": _val(prob, f"{g.name}:burnout_error")}
     return out
