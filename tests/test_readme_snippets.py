@@ -5,7 +5,8 @@ from pathlib import Path
 
 import pytest
 
-README = Path(__file__).resolve().parents[1] / "README.md"
+ROOT = Path(__file__).resolve().parents[1]
+README = ROOT / "README.md"
 SNIPPETS = re.findall(r"```python\n(.*?)```", README.read_text(), flags=re.S)
 
 
@@ -15,6 +16,8 @@ def test_readme_has_snippets():
 
 @pytest.mark.parametrize("index", range(len(SNIPPETS)))
 def test_readme_snippet_runs(index, capsys, tmp_path, monkeypatch):
+    for top in ("examples",):  # snippets read the example files by their README paths
+        (tmp_path / top).symlink_to(ROOT / top, target_is_directory=True)
     monkeypatch.chdir(tmp_path)
     namespace = {}
     exec(compile(SNIPPETS[index], f"README.md snippet {index}", "exec"), namespace)

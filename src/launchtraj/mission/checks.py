@@ -336,8 +336,7 @@ def _dogleg(m) -> list[str]:
     return [f"target.inclination_deg: {inc:g} deg from latitude {m.launch_site.latitude_deg:g} "
             f"deg is a dogleg (yaw = 'free'): the orbit plane turns by at least {turn:.2f} deg, "
             f"up to {dv:.0f} m/s of delta-v if turned at the orbital speed (less, turned "
-            "earlier in the ascent); turns of more than a few degrees are fragile from the "
-            "automatic guess (docs/flight_3d.md, dogleg)"]
+            "earlier in the ascent); measured costs in docs/flight_3d.md, dogleg"]
 
 
 def warnings(m) -> list[str]:
