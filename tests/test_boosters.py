@@ -213,3 +213,35 @@ def test_mass_budget_with_boosters_by_hand():
         x["core:propellant_mass"] + x["upper:propellant_mass"] + 6 * x["srb:propellant_mass"],
         rel=1e-14)
     assert prob.get_val("final_mass")[0] == x["final_mass:upper"]
+
+
+def test_totals_wrt_booster_and_core_inputs():
+    """The exact total derivatives of every constraint and of the objective of the Delta
+    III-like mission (3 segments a phase, at its propagated guess) with respect to the booster
+    groups' and the core's inputs, against complex step through the whole model: the
+    equivalent engines, the burnout constraints and the booster terms of the mass budget."""
+    import openmdao.api as om
+    from missions import quiet, with_segments
+    from partials import worst_relative_error
+
+    from launchtraj.trajectory.group import MissionTrajectoryGroup
+    from launchtraj.trajectory.guess import set_flight_guess
+
+    mission = with_segments(load(DELTA3).mission, 3)
+    group = MissionTrajectoryGroup(mission=mission)
+    prob = om.Problem(model=group, reports=False)
+    quiet(prob.setup, force_alloc_complex=True)
+    set_flight_guess(group.traj, mission, group.flight)
+    quiet(prob.run_model)
+    wrt = [f"{g}:{q}" for g in ("ground_lit", "air_lit") for q in (
+        "isp", "mass_flow_max", "engine_count", "reference_area", "dry_mass",
+        "propellant_mass")] + ["core:isp", "core:mass_flow_max", "core:reference_area"]
+    data = quiet(prob.check_totals, wrt=wrt, method="cs", out_stream=None)
+    assert worst_relative_error(data) < 1e-9
+    # each group's quantities reach its own phases' defects and burnout only
+    nonzero = {(of, w) for (of, w), d in data.items() if np.abs(d["J_fd"]).max() > 0.0}
+    for g, phases in (("ground_lit", {"liftoff", "ground_boost"}), ("air_lit", {"air_boost"})):
+        hit = {of.split(".")[1] for of, w in nonzero if w == f"{g}:isp"
+               and ".collocation_constraint.defects:" in of}
+        assert hit == phases, (g, hit)
+    assert ("air_lit:burnout_error", "air_lit:propellant_mass") in nonzero
