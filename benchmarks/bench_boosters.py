@@ -3,11 +3,11 @@
 Both sides solve the published benchmark (core stage with 6 + 3 strap-on boosters dropped at
 burnout, upper stage, 28.5 deg N to a GTO given by its five elements, maximum final mass) at
 K intervals of 3 Radau (LGR) points in each of the four burning phases (3K + 1 state points
-per phase, K = 7, 13, 27). The library solves the mission file with every free-control phase
-on K segments (``segments_factor`` K / 20 of the file's default 20) plus its short vertical
-lift-off (3 segments), in spherical states with the thrust holding the launch azimuth until
-the first drop; the peer (``delta3_casadi.solve_delta3(K)``) flies the published inertial
-Cartesian form from the pad. Timed: build + solve from each side's automatic guess, imports
+per phase, K = 7, 13, 27). The library solves two mission files with every free-control phase
+on K segments: ``delta3_gto.toml`` in spherical states, with a short vertical lift-off (3
+segments) and the thrust holding the launch azimuth until the first drop, and
+``delta3_gto_cartesian.toml``, the published inertial Cartesian form from the pad, the same
+problem as the peer's (``delta3_casadi.solve_delta3(K)``). Timed: build + solve from each side's automatic guess, imports
 and one warm-up excluded; medians of ``--repeats`` (3), alternating per size.
 
 Run::
@@ -29,16 +29,18 @@ from common import load_average, quiet
 from launchtraj.mission.files import load
 from launchtraj.trajectory.solve import solve
 
-MISSION = Path(__file__).parents[1] / "examples" / "delta3_gto" / "delta3_gto.toml"
-FILE_SEGMENTS = 20
-"""The free-control phases' default segment count (``mission.plan.DEFAULT_SEGMENTS``)."""
+EXAMPLES = Path(__file__).parents[1] / "examples" / "delta3_gto"
+FORMS = {"spherical": (EXAMPLES / "delta3_gto.toml", 20),
+         "cartesian": (EXAMPLES / "delta3_gto_cartesian.toml", 13)}
+"""Form -> (mission file, its free-control phases' segment count)."""
 
 
-def solve_library(k: int) -> dict:
-    mission = load(MISSION).mission
+def solve_library(k: int, form: str = "spherical") -> dict:
+    path, segments = FORMS[form]
+    mission = load(path).mission
     t0 = time.perf_counter()
     with quiet():
-        res = solve(mission, segments_factor=k / FILE_SEGMENTS, verify=False)
+        res = solve(mission, segments_factor=k / segments, verify=False)
     wall = time.perf_counter() - t0
     return {"objective_kg": res["objective"][1], "iterations": res["ipopt_iterations"],
             "converged": res["converged"], "wall_time_s": wall,
@@ -57,21 +59,21 @@ def main(argv=None) -> int:
     solve_library(7)
     print(f"Delta III-like booster ascent; published optimum {PUBLISHED_FINAL_MASS:.3f} kg; "
           f"medians of {args.repeats}; {load_average()}")
-    head = (f"{'K':>3} {'lib nodes':>9} {'lib m_f kg':>11} {'iters':>5} {'build s':>7} "
+    head = (f"{'form':>9} {'K':>3} {'lib nodes':>9} {'lib m_f kg':>11} {'iters':>5} {'build s':>7} "
             f"{'solve s':>7} {'total s':>7} {'peer m_f kg':>11} {'iters':>5} {'peer s':>6} "
             f"{'ratio':>6} conv")
     print(head)
     print("-" * len(head))
-    for k in (int(s) for s in args.sizes.split(",")):
+    for k, form in ((int(s), f) for s in args.sizes.split(",") for f in FORMS):
         lib, peer = [], []
         for _ in range(args.repeats):
-            lib.append(solve_library(k))
+            lib.append(solve_library(k, form))
             peer.append(solve_delta3(k))
         med = {q: statistics.median(r[q] for r in lib) for q in
                ("build_time_s", "solve_time_s", "wall_time_s")}
         p_wall = statistics.median(r["wall_time_s"] for r in peer)
         conv = all(r["converged"] for r in lib) and all(r["success"] for r in peer)
-        print(f"{k:3d} {lib[0]['nodes']:9d} {lib[0]['objective_kg']:11.3f} "
+        print(f"{form:>9} {k:3d} {lib[0]['nodes']:9d} {lib[0]['objective_kg']:11.3f} "
               f"{lib[0]['iterations']:5d} {med['build_time_s']:7.2f} {med['solve_time_s']:7.2f} "
               f"{med['wall_time_s']:7.2f} {peer[0]['final_mass_kg']:11.3f} "
               f"{peer[0]['iterations']:5d} {p_wall:6.2f} {med['wall_time_s'] / p_wall:6.1f} "

@@ -137,14 +137,14 @@ def test_delta3_masses_at_every_drop():
 
 
 @pytest.mark.parametrize("changes, message", [
-    ({"2": {"end": "burnout"}}, "plan.phases.2.end: booster group 'air_lit' burns out"),
+    ({"2": {"end": "burnout"}}, "phases.2.end: booster group 'air_lit' burns out"),
     ({"2": {"boosters": ["air_lit", "ground_lit"]}},
-     "plan.phases.1.end: 'boosters' but every group burning here burns on"),
+     "phases.1.end: 'boosters' but every group burning here burns on"),
     ({"3": {"boosters": ["ground_lit"]}}, "consecutive phases"),
     ({"2": {"end": "free"}, "3": {"boosters": ["air_lit"]}, "4": {"boosters": ["air_lit"]}},
      "before the last phase's end on the target"),
     ({"2": {"boosters": ["side"]}}, "plan.phases.2.boosters.0: 'side' is not a booster group"),
-    ({"2": {"boosters": []}}, "end = 'boosters' needs the booster groups"),
+    ({"2": {"boosters": []}}, "name them in boosters"),
     ({"1": {"throttle": "free"}}, "boosters burn at full thrust"),
 ])
 def test_plan_errors(changes, message):
@@ -245,3 +245,19 @@ def test_totals_wrt_booster_and_core_inputs():
                and ".collocation_constraint.defects:" in of}
         assert hit == phases, (g, hit)
     assert ("air_lit:burnout_error", "air_lit:propellant_mass") in nonzero
+
+
+def test_groups_dropped_together_must_burn_out_together():
+    data = _delta3()
+    data["plan"]["phases"][2]["boosters"] = ["air_lit", "extra"]
+    data["vehicle"]["boosters"].append(dict(data["vehicle"]["boosters"][1], name="extra",
+                                            propellant_mass_kg=8505.0))  # 37.6 s
+    with pytest.raises(ValueError, match="'air_lit' .75.20 s. and 'extra' .37.60 s. ignite and"):
+        Mission.model_validate(data)
+
+
+def test_boosters_cannot_outlast_their_core():
+    data = _delta3()
+    data["vehicle"]["boosters"][0]["propellant_mass_kg"] = 17010.0 * 265.0 / 75.2  # 265 s
+    with pytest.raises(ValueError, match="burns 265.0 s, longer than stage 'core' beside it"):
+        Mission.model_validate(data)

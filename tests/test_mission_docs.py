@@ -43,7 +43,8 @@ def test_tables_in_docs_are_generated_from_the_model():
 
 
 EXAMPLES_IN_DOCS = {"tsto_2d/tsto_2d.toml": ["first", "second"],
-                    "delta3_gto/delta3_gto.toml": ["core", "upper"]}
+                    "delta3_gto/delta3_gto.toml": ["core", "upper"],
+                    "delta3_gto/delta3_gto_cartesian.toml": ["core", "upper"]}
 """The complete example files docs/config.md shows, in order, and their stages."""
 
 

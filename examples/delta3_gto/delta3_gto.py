@@ -10,6 +10,8 @@ with this mission file, plus the comparison.
     python examples/delta3_gto/delta3_gto.py --out DIR     # results into DIR
     python examples/delta3_gto/delta3_gto.py --write-docs  # also copy histories.png to
                                                            # docs/results/delta3_gto.png
+    python examples/delta3_gto/delta3_gto.py --cartesian   # delta3_gto_cartesian.toml: every
+                                                           # phase Cartesian from the pad
 """
 
 from __future__ import annotations
@@ -19,20 +21,47 @@ import sys
 from pathlib import Path
 
 MISSION_FILE = Path(__file__).with_name("delta3_gto.toml")
+CARTESIAN_FILE = Path(__file__).with_name("delta3_gto_cartesian.toml")
 DEFAULT_OUT = Path("out") / "delta3_gto"
 PUBLISHED_FINAL_MASS_KG = 7529.712412
 """Optimum final mass of the benchmark (GPOPS-II, 2014; Betts 2010: 7529.7 kg)."""
 _TSTO_3D = runpy.run_path(str(Path(__file__).parents[1] / "tsto_3d" / "tsto_3d.py"))
 
 
-def main(out=None) -> dict:
-    """``tsto_3d.main`` on this mission file, with the published optimum for comparison."""
-    s = _TSTO_3D["main"](out, MISSION_FILE, DEFAULT_OUT)
+def main(out=None, cartesian: bool = False) -> dict:
+    """``tsto_3d.main`` on this mission file (``cartesian``: its Cartesian version), with the
+    published optimum for comparison."""
+    path, name = (CARTESIAN_FILE, "delta3_gto_cartesian") if cartesian else \
+        (MISSION_FILE, "delta3_gto")
+    s = _TSTO_3D["main"](out, path, Path("out") / name)
     s["published_final_mass_kg"] = PUBLISHED_FINAL_MASS_KG
     return s
 
 
+def cli(argv=None) -> int:
+    import argparse
+    import shutil
+
+    ap = argparse.ArgumentParser(description=(__doc__ or "").splitlines()[0])
+    ap.add_argument("--out", type=Path, default=None,
+                    help="directory for summary.json, report.txt, histories.png")
+    ap.add_argument("--cartesian", action="store_true",
+                    help="solve delta3_gto_cartesian.toml (every phase Cartesian from the pad)")
+    ap.add_argument("--write-docs", action="store_true",
+                    help="also copy histories.png to docs/results/<mission>.png")
+    args = ap.parse_args(argv)
+    s = main(args.out, args.cartesian)
+    _TSTO_3D["print_table"](s)
+    final = s["objective"]["value"]
+    print(f"final mass {final:.3f} kg; published optimum {PUBLISHED_FINAL_MASS_KG:.3f} kg "
+          f"({(final - PUBLISHED_FINAL_MASS_KG) / PUBLISHED_FINAL_MASS_KG:+.3%})")
+    if args.write_docs:
+        name = "delta3_gto_cartesian" if args.cartesian else "delta3_gto"
+        results = _TSTO_3D["RESULTS"]
+        shutil.copyfile(Path(s["out_dir"]) / "histories.png", results / f"{name}.png")
+        print(f"copied histories.png to {results / f'{name}.png'}")
+    return 0 if s["converged"] else 1
+
+
 if __name__ == "__main__":
-    code = _TSTO_3D["cli"](None, MISSION_FILE, DEFAULT_OUT, "delta3_gto.png")
-    print(f"published optimum final mass {PUBLISHED_FINAL_MASS_KG:.3f} kg")
-    sys.exit(code)
+    sys.exit(cli())

@@ -61,6 +61,11 @@ def main(out=None, mission_file: Path = MISSION_FILE, default_out: Path = DEFAUL
     return s
 
 
+def _or_dash(value, spec: str) -> str:
+    """``value`` formatted, or '-' when the model does not compute it (None)."""
+    return "-" if value is None else format(value, spec)
+
+
 def print_table(s: dict) -> None:
     orb = s["orbit"]
     print(f"converged {s['converged']} ({s['iterations']} IPOPT iterations, "
@@ -70,7 +75,7 @@ def print_table(s: dict) -> None:
     print(f"orbit {orb['perigee_altitude'] / 1e3:.3f} x {orb['apogee_altitude'] / 1e3:.3f} km, "
           f"inclination {orb['inclination_deg']:.4f} deg, RAAN {orb['raan_deg']:.3f} deg; "
           f"max q {s['max_dynamic_pressure_pa'] / 1e3:.1f} kPa, max axial "
-          f"{s['max_axial_acceleration_g']:.2f} g; re-integration "
+          f"{_or_dash(s['max_axial_acceleration_g'], '.2f')} g; re-integration "
           f"{s['verification_max_rel_error']}")
     for name, row in s["phase_ends"].items():
         print(f"  {name:<18} " + ", ".join(f"{k} {v:.3f}" for k, v in row.items()))

@@ -62,6 +62,7 @@ def cmd_check(args) -> int:
         print(f"warning: {args.config}: {w}", file=sys.stderr)
     m = mf.mission
     stages = ", ".join(s.name for s in m.vehicle.stages)
+    stages += "".join(f", booster group {b.name} ({b.count})" for b in m.vehicle.boosters)
     print(f"OK: {args.config}: mission {m.name!r}, stages {stages}, phases "
           f"{', '.join(m.plan.names)}, objective {m.objective}, {_how(mf)}")
     return EXIT_OK

@@ -37,6 +37,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 from launchtraj.constants import EARTH, G0
+from launchtraj.physics import frames
 
 DEG = 180.0 / np.pi
 
@@ -89,7 +90,8 @@ def ground_range(longitude, latitude) -> np.ndarray:
     return np.concatenate([[0.0], np.cumsum(steps)])
 
 
-def collocation_history(prob, phases, prefix: str = "traj", planet_radius: float | None = None):
+def collocation_history(prob, phases, prefix: str = "traj", planet_radius: float | None = None,
+                        rotation_rate: float = 0.0):
     """Concatenate the timeseries of ``phases`` (names, in flight order) of a Dymos problem.
 
     Works on the optimization problem and on the problem ``traj.simulate()`` returns. Each
@@ -97,7 +99,10 @@ def collocation_history(prob, phases, prefix: str = "traj", planet_radius: float
     (flight-path angle and pitch 90 deg, as in a vertical rise; throttle 1; angle of attack
     pitch - flight-path angle; longitude, latitude and heading the value at the start of the
     next phase that has one, else at the end of the last one before, as the vertical rise sits
-    at the launch site on the launch azimuth; altitude radius - ``planet_radius``), or NaN. A
+    at the launch site on the launch azimuth; altitude radius - ``planet_radius``), or NaN; a
+    Cartesian phase's spherical states, pitch and yaw offset come from its position, velocity
+    and thrust direction (``physics.frames.spherical_of_nodes``, ``thrust_angles``, with the
+    planet's ``rotation_rate``). A
     quantity no phase has is absent. The history also carries ``phase_ends`` (the end time of
     every phase) and, with ``planet_radius``, ``planet_radius`` and ``downrange`` (great-circle
     when the history has a latitude).
@@ -112,6 +117,7 @@ def collocation_history(prob, phases, prefix: str = "traj", planet_radius: float
                 values[name] = np.ravel(prob.get_val(base + name))
             except KeyError:
                 pass
+        _cartesian_values(prob, base, times[-1], values, rotation_rate)
         read.append(values)
 
     # position and heading of a phase without them: held at the start of the next phase that
@@ -143,6 +149,19 @@ def collocation_history(prob, phases, prefix: str = "traj", planet_radius: float
                 ground_range(out["longitude"], out["latitude"]) if "latitude" in out
                 else out["longitude"])
     return out
+
+
+def _cartesian_values(prob, base, time, values, rotation_rate) -> None:
+    """A Cartesian phase's spherical states and thrust angles, derived into ``values``."""
+    try:
+        pos, vel, u = (prob.get_val(base + n) for n in ("position", "velocity",
+                                                         "thrust_direction"))
+    except KeyError:
+        return
+    sph = frames.spherical_of_nodes(time, pos, vel, rotation_rate)
+    for name in ("longitude", "latitude", "flight_path_angle", "heading"):
+        values[name] = sph[name]
+    values.update(frames.thrust_angles(pos, u, sph["heading"]))
 
 
 def _phase_values(name, time, values, planet_radius):

@@ -41,6 +41,7 @@ SHARED_INPUT_DEFAULTS: dict[str, tuple[str | None, float | tuple]] = {
     "gravity": ("m/s**2", 9.7),
     "gravity_north": ("m/s**2", 0.0),
     "bank_angle": ("rad", 0.0),
+    "lift_slope": ("1/rad", 0.0),  # the Cartesian aerodynamic force: no lift model yet
     "pitch": ("rad", 0.5),
     # vehicle design (static)
     "reference_area": ("m**2", 10.0),

@@ -88,6 +88,41 @@ def _boosters(m) -> None:
         if len(cores) > 1:
             raise ValueError(f"plan.phases.{burns[0]}.boosters: group {g!r} burns beside "
                              f"stages {cores}: a group burns beside one core stage")
+        core = m.vehicle.stage(cores[0])
+        booster = m.vehicle.booster(g)
+        if not core.propellant_mass_free and booster.burn_time_s > core.burn_time_s:
+            raise ValueError(f"vehicle.boosters: group {g!r} burns {booster.burn_time_s:.1f} s, "
+                             f"longer than stage {core.name!r} beside it can at full thrust "
+                             f"({core.burn_time_s:.1f} s)")
+    # groups that ignite together and drop together must burn equally long
+    for a in groups:
+        for b in groups[groups.index(a) + 1:]:
+            pa, pb = m.plan.booster_phases(a), m.plan.booster_phases(b)
+            ta, tb = (m.vehicle.booster(x).burn_time_s for x in (a, b))
+            if pa and pb and (pa[0], pa[-1]) == (pb[0], pb[-1]) and \
+                    abs(ta - tb) > 1e-6 * max(ta, tb):
+                raise ValueError(f"vehicle.boosters: groups {a!r} ({ta:.2f} s) and {b!r} "
+                                 f"({tb:.2f} s) ignite and are dropped together "
+                                 f"(plan.phases.{pa[-1]}) but burn out at different times")
+
+
+CARTESIAN_ENDS = ("boosters", "burnout", "duration", "free", "altitude", "fairing", "orbit")
+"""The end events a Cartesian phase can have (no apoapsis nor transfer insertion yet)."""
+
+
+def _cartesian(m) -> None:
+    """What the Cartesian phases do not have yet: the apoapsis and transfer ends, the axial
+    acceleration and q alpha limits (their ODE computes neither)."""
+    for i, p in enumerate(m.plan.phases):
+        if p.frame != "cartesian":
+            continue
+        if p.end not in CARTESIAN_ENDS:
+            raise ValueError(f"plan.phases.{i}.end: {p.end!r} is not available in a Cartesian "
+                             f"phase (one of {list(CARTESIAN_ENDS)})")
+        for key in ("max_axial_acceleration_g", "max_q_alpha_pa_deg"):
+            if getattr(m.path_constraints, key) is not None:
+                raise ValueError(f"path_constraints.{key}: not computed in Cartesian phases "
+                                 f"(plan.phases.{i}): remove it or fly the phase spherical")
 
 
 INCLINATION_MARGIN_DEG = 0.1
@@ -137,7 +172,7 @@ def _three_d(m) -> None:
                              "to target.inclination_deg, which is not set (the launch goes "
                              "due east, or at launch_azimuth_deg)")
         return
-    dogleg = any(p.yaw == "free" for p in m.plan.phases)
+    dogleg = any(p.out_of_plane for p in m.plan.phases)
     if site.launch_azimuth_deg is not None and not dogleg:
         raise ValueError(f"launch_site.launch_azimuth_deg: a fixed azimuth and "
                          f"target.inclination_deg = {inc:g} over-constrain an ascent in the "
@@ -188,7 +223,7 @@ def _node_and_perigee(m) -> None:
             target.apogee_altitude - target.perigee_altitude > 1.0e3:
         raise ValueError("target.argument_of_perigee_deg needs an eccentric target (apogee at "
                          "least 1 km above the perigee): a circular orbit has no perigee")
-    dogleg = any(p.yaw == "free" for p in m.plan.phases)
+    dogleg = any(p.out_of_plane for p in m.plan.phases)
     if target.raan_deg is not None and site.launch_sidereal_angle_deg is not None and \
             not dogleg:
         raise ValueError("target.raan_deg with a fixed launch_site.launch_sidereal_angle_deg: "
@@ -209,9 +244,11 @@ def start_and_site(m) -> None:
     first = m.plan.phases[0]
     if m.in_flight and first.kind == "vertical_liftoff":
         raise ValueError("plan.phases.0: an in-flight start has no vertical lift-off")
-    if not m.in_flight and first.kind != "vertical_liftoff":
+    if not m.in_flight and first.kind != "vertical_liftoff" and first.frame != "cartesian":
         raise ValueError("plan.phases.0: a start at rest on the pad needs the vertical "
-                         "lift-off first (the 2D equations divide by the speed)")
+                         "lift-off first (the 2D and spherical equations divide by the "
+                         "speed), or a free_control phase with frame = 'cartesian'")
+    _cartesian(m)
     if not m.in_flight:
         weight = m.vehicle.gross_mass_kg * m.planet.surface_gravity
         thrust = m.liftoff_thrust_n()

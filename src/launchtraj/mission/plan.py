@@ -53,7 +53,7 @@ right after lift-off the flight-path angle turns fastest."""
 KIND_OPTIONS = {"decay_rate": "exponential_decay", "normalized_decay": "exponential_decay",
                 "amplitude_base": "bilinear_tangent", "pitch_min_deg": "free_control",
                 "pitch_max_deg": "free_control", "throttle": "free_control",
-                "yaw": "free_control"}
+                "yaw": "free_control", "frame": "free_control"}
 """Phase options that apply to one kind only."""
 
 
@@ -74,6 +74,10 @@ class PhaseSpec(Section):
     yaw: Literal["plane", "free"] = Field("plane", description=(
         "3D free_control: 'free' makes the thrust azimuth a control (a dogleg); 'plane' keeps "
         "the thrust in the vertical plane of the velocity, as the guidance laws do"))
+    frame: Literal["spherical", "cartesian"] = Field("spherical", description=(
+        "3D free_control: 'cartesian' flies the inertial Cartesian equations (position, "
+        "velocity, mass) with the thrust direction a unit-vector control, from rest on the "
+        "pad or in flight; 'spherical' the rotating spherical ones with pitch (and yaw)"))
     segments: int | None = Field(None, ge=1, description="grid segments (default by kind)")
     cluster: float | None = Field(None, ge=1.0, description=(
         "segment crowding towards the start (1: uniform; default by kind)"))
@@ -120,7 +124,8 @@ class PhaseSpec(Section):
         if len(set(self.boosters)) != len(self.boosters):
             raise ValueError(f"boosters: {self.boosters} names a group twice")
         if self.end == "boosters" and not self.boosters:
-            raise ValueError("end = 'boosters' needs the booster groups that burn out: boosters")
+            raise ValueError("end = 'boosters' ends the phase when booster groups burn out: "
+                             "name them in boosters")
         if self.boosters and self.throttle == "free":
             raise ValueError("throttle = 'free' throttles the core stage, and boosters burn at "
                              "full thrust: not with boosters burning")
@@ -130,6 +135,10 @@ class PhaseSpec(Section):
         if not self.pitch_min_deg < self.pitch_max_deg:
             raise ValueError(f"pitch_min_deg ({self.pitch_min_deg}) must be below "
                              f"pitch_max_deg ({self.pitch_max_deg})")
+        if self.frame == "cartesian" and ({"yaw", "pitch_min_deg", "pitch_max_deg"}
+                                          & self.model_fields_set):
+            raise ValueError("a Cartesian phase steers a thrust direction vector: yaw and the "
+                             "pitch bounds do not apply")
         if self.throttle == "free" and self.kind != "free_control":
             raise ValueError("throttle = 'free' needs kind = 'free_control' (the guidance laws "
                              "fly at full throttle)")
@@ -142,6 +151,12 @@ class PhaseSpec(Section):
         if self.kind == "bilinear_tangent":
             return {"amplitude_base": self.amplitude_base}
         return {}
+
+    @property
+    def out_of_plane(self) -> bool:
+        """The thrust may leave the velocity's vertical plane (free yaw, or a Cartesian
+        phase's thrust direction): the plane can turn (a dogleg, a node condition)."""
+        return self.yaw == "free" or self.frame == "cartesian"
 
     @property
     def num_segments(self) -> int:
@@ -195,6 +210,14 @@ class Plan(Section):
                 raise ValueError(f"phases.{i}.kind: in 3D the vertical lift-off is followed by "
                                  "a linear_pitch_over or a free_control phase (they hold the "
                                  f"launch azimuth while near vertical), not {p.kind}")
+            if p.frame == "cartesian" and self.dimensions == 2:
+                raise ValueError(f"phases.{i}.frame: 'cartesian' needs plan.dimensions = 3")
+            if p.frame == "cartesian" and i and self.ode(i - 1) == "ascent_3d_hold":
+                raise ValueError(f"phases.{i}.frame: a Cartesian phase cannot follow a phase "
+                                 "that holds the launch azimuth (pitch-over, decay, a spherical "
+                                 "free-control phase after the lift-off): make that one "
+                                 "Cartesian too, or put a phase with the heading a state "
+                                 "between them")
             if p.yaw != "free":
                 continue
             if self.dimensions == 2:
@@ -210,18 +233,18 @@ class Plan(Section):
         for g in sorted(groups):
             burns = self.booster_phases(g)
             if list(burns) != list(range(burns[0], burns[-1] + 1)):
-                raise ValueError(f"plan.phases: booster group {g!r} burns in phases {list(burns)}:"
-                                 " a group burns in consecutive phases")
+                raise ValueError(f"phases.{burns[0]}.boosters: booster group {g!r} burns in "
+                                 f"phases {list(burns)}: a group burns in consecutive phases")
             if burns[-1] == len(self.phases) - 1:
-                raise ValueError(f"plan.phases.{burns[-1]}.boosters: booster group {g!r} is "
+                raise ValueError(f"phases.{burns[-1]}.boosters: booster group {g!r} is "
                                  "dropped at burnout, before the last phase's end on the target")
             if self.phases[burns[-1]].end != "boosters":
-                raise ValueError(f"plan.phases.{burns[-1]}.end: booster group {g!r} burns out "
+                raise ValueError(f"phases.{burns[-1]}.end: booster group {g!r} burns out "
                                  "and is dropped at the end of this phase: end = 'boosters'")
         for i, p in enumerate(self.phases):
             if p.end == "boosters" and not any(self.booster_phases(g)[-1] == i
                                                for g in p.boosters):
-                raise ValueError(f"plan.phases.{i}.end: 'boosters' but every group burning here "
+                raise ValueError(f"phases.{i}.end: 'boosters' but every group burning here "
                                  "burns on in the next phase")
         ascent = [p.name for p in self.phases]
         for b in self.branches:
@@ -248,6 +271,8 @@ class Plan(Section):
         lift-off (the heading equation is singular at 90 deg: their thrust holds the launch
         azimuth), else 'ascent_3d' with the heading a state."""
         p = self.phases[i]
+        if p.frame == "cartesian":
+            return "ascent_cartesian"
         if p.kind == "vertical_liftoff":
             return "vertical_rise"
         if self.dimensions == 2:
@@ -257,6 +282,15 @@ class Plan(Section):
                 p.kind == "free_control" and after_liftoff):
             return "ascent_3d_hold"
         return "ascent_3d"
+
+    def guess_ode(self, i: int) -> str:
+        """The spherical ODE the propagation that seeds phase ``i`` flies: ``ode(i)``, or for
+        a Cartesian phase the spherical form of its place in the plan (the hold form when it
+        starts vertical: first on the pad, or right after the lift-off)."""
+        if self.phases[i].frame != "cartesian":
+            return self.ode(i)
+        vertical = i == 0 or self.phases[i - 1].kind == "vertical_liftoff"
+        return "ascent_3d_hold" if vertical else "ascent_3d"
 
     def phases_of(self, stage: str) -> tuple[PhaseSpec, ...]:
         """The ascent phases in which ``stage`` burns, in order."""

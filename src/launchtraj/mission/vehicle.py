@@ -26,9 +26,9 @@ from launchtraj.mission.base import Section
 from launchtraj.physics import propulsion
 
 
-CONSISTENCY_RTOL = 1.0e-9
+CONSISTENCY_RTOL = 1.0e-6
 """Relative tolerance between an engine's thrusts and its Isp, mass flow and exit area when
-all are given (a dumped and reloaded engine has all)."""
+all are given (a dumped and reloaded engine has all; figures rounded to 7 digits pass)."""
 
 
 def _engine_from_thrust(data):
@@ -54,8 +54,9 @@ def _engine_from_thrust(data):
     elif mdot is None:
         derived["mass_flow_max_kg_s"] = t_vac / (G0 * isp)
     elif abs(G0 * isp * mdot - t_vac) > CONSISTENCY_RTOL * t_vac:
-        raise ValueError(f"thrust_vacuum_n ({t_vac:g} N) differs from G0 isp_vacuum_s "
-                         f"mass_flow_max_kg_s ({G0 * isp * mdot:g} N): give two of the three")
+        raise ValueError(f"thrust_vacuum_n ({t_vac:.7g} N) differs from G0 isp_vacuum_s "
+                         f"mass_flow_max_kg_s ({G0 * isp * mdot:.7g} N) by more than "
+                         f"{CONSISTENCY_RTOL:g} of it: give two of the three")
     if t_sl is not None:
         if t_sl > t_vac:
             raise ValueError(f"thrust_sea_level_n ({t_sl:g} N) exceeds thrust_vacuum_n "
@@ -72,8 +73,9 @@ def _engine_from_thrust(data):
 
 class Engine(Section):
     """One engine type; the stage (or booster) has ``count`` of them, all burning at one
-    throttle. Give two of vacuum thrust, Isp and mass flow; a sea-level thrust, or the
-    nozzle exit area, for the ambient-pressure loss."""
+    throttle. Give two of vacuum thrust, Isp and mass flow (the table's required Isp or mass
+    flow may be the one thrust_vacuum_n gives); a sea-level thrust, or the nozzle exit area,
+    for the ambient-pressure loss."""
 
     isp_vacuum_s: float = Field(gt=0.0, description="vacuum specific impulse")
     mass_flow_max_kg_s: float = Field(gt=0.0, description="full-throttle mass flow per engine")

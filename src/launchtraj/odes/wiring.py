@@ -26,11 +26,19 @@ from launchtraj.components.atmosphere.mach import MachNumberComp
 from launchtraj.components.atmosphere.standard import StandardAtmosphereComp
 from launchtraj.components.eom.alpha_bank_steering import AlphaBankSteeringComp
 from launchtraj.components.eom.altitude import AltitudeComp
+from launchtraj.components.eom.cartesian import CartesianEomComp
+from launchtraj.components.eom.cartesian_aero_force import CartesianAeroForceComp
+from launchtraj.components.eom.cartesian_kinematics import (
+    CartesianRadiusComp,
+    RelativeSpeedComp,
+    ThrustAxisComp,
+)
 from launchtraj.components.eom.eom2d import Eom2DComp
 from launchtraj.components.eom.heading_hold_steering import HeadingHoldSteeringComp
 from launchtraj.components.eom.pitch_yaw_steering import PitchYawSteeringComp
 from launchtraj.components.eom.spherical import SphericalEomComp
 from launchtraj.components.eom.vertical_rise import VerticalRiseEomComp
+from launchtraj.components.gravity.cartesian import CartesianGravityComp
 from launchtraj.components.gravity.j2_spherical import J2SphericalGravityComp
 from launchtraj.components.gravity.point_mass import PointMassGravityComp
 from launchtraj.components.orbit.inertial_velocity import InertialVelocityComp
@@ -49,15 +57,18 @@ STATES = {"ascent_2d": ("radius", "longitude", "speed", "flight_path_angle", "ma
                         "heading", "mass"),
           "ascent_3d_hold": ("radius", "longitude", "latitude", "speed", "flight_path_angle",
                              "mass"),
-          "vertical_rise": ("radius", "speed", "mass")}
+          "vertical_rise": ("radius", "speed", "mass"),
+          "ascent_cartesian": ("position", "velocity", "mass")}
 """The states of each ODE, in order (the vertical rise holds longitude and flight path; the
-3D hold form holds the heading)."""
+3D hold form holds the heading; the Cartesian form's position and velocity are inertial
+vectors)."""
 
 FULL_STATES = {2: STATES["ascent_2d"], 3: STATES["ascent_3d"]}
 """Every state of a flight of 2 or 3 dimensions, in order: what a propagation carries."""
 
 STATE_UNITS = {"radius": "m", "longitude": "rad", "latitude": "rad", "speed": "m/s",
-               "flight_path_angle": "rad", "heading": "rad", "mass": "kg"}
+               "flight_path_angle": "rad", "heading": "rad", "mass": "kg", "position": "m",
+               "velocity": "m/s"}
 
 
 @dataclass(frozen=True)
@@ -145,6 +156,8 @@ def ode_links(kind: str, nn: int, options: dict) -> list[Link]:
     the phases that start vertical, where the heading equation is singular). The 3D forms
     add the inertial velocity of the orbit conditions (``physics.insertion``).
     """
+    if kind == "ascent_cartesian":
+        return cartesian_links(nn, options)
     # the 1D rise (a few seconds, latitude a static input) keeps point-mass gravity: J2
     # changes g there by about 0.2 % (``docs/models.md``)
     links = force_links(nn, options, j2=kind != "vertical_rise")
@@ -177,6 +190,30 @@ def ode_links(kind: str, nn: int, options: dict) -> list[Link]:
         links += [Link("steering", steering), Link("eom", eom),
                   Link("inertial_velocity", InertialVelocityComp(num_nodes=nn, planet=planet))]
     return links + path_links(nn)
+
+
+def cartesian_links(nn, options) -> list[Link]:
+    """'ascent_cartesian' (``physics.eom3d_cartesian``): radius, altitude and the speed
+    relative to the rotating air from the inertial state, the atmosphere and Cd of the other
+    forms, the dynamic pressure and heat flux, drag along the relative velocity (the vector
+    form), thrust along the control ``thrust_vector`` normalized (``thrust_direction``; its
+    squared norm an output for the path band), gravity (point mass or J2) and the inertial EOM."""
+    planet = options["planet"]
+    j2 = options.get("gravity", "point_mass") == "j2"
+    aero = CartesianAeroForceComp(num_nodes=nn, planet=planet)
+    return [Link("radius", CartesianRadiusComp(num_nodes=nn)),
+            Link("altitude", AltitudeComp(num_nodes=nn, planet=planet)),
+            Link("speed", RelativeSpeedComp(num_nodes=nn, planet=planet)),
+            *_air(nn, options),
+            Link("dynamic_pressure", DynamicPressureComp(num_nodes=nn)),
+            Link("thrust_axis", ThrustAxisComp(num_nodes=nn)),
+            Link("aerodynamic_force", aero, tuple(v.name for v in aero.inputs),
+                 ("aerodynamic_force",)),
+            Link("thrust", ThrustComp(num_nodes=nn)),
+            Link("mass_flow", MassFlowComp(num_nodes=nn)),
+            Link("gravity", CartesianGravityComp(num_nodes=nn, planet=planet, j2=j2)),
+            Link("eom", CartesianEomComp(num_nodes=nn)),
+            Link("free_molecular_heat_flux", FreeMolecularHeatFluxComp(num_nodes=nn))]
 
 
 class KernelChain:
@@ -217,5 +254,6 @@ class KernelChain:
         return env
 
     def rates(self, values: dict) -> np.ndarray:
+        """The state rates, flattened in state order (a vector state: its components)."""
         env = self.evaluate(values)
-        return np.array([float(np.ravel(env[n])[0]) for n in self.rate_names])
+        return np.concatenate([np.ravel(env[n]) for n in self.rate_names])

@@ -56,6 +56,55 @@ def rates(inputs, derivs):
     return out, jac
 
 
+def _relative(p, vel, w, speed_eps):
+    """v_r = v - w x p, |v_r|^2 (keepdims), s = sqrt(|v_r|^2 + eps^2), dv_r/dp = -w [z]x."""
+    zero = 0.0 * p[..., 2]
+    v_r = vel - w * np.stack([-p[..., 1], p[..., 0], zero], axis=-1)
+    vv = np.sum(v_r * v_r, axis=-1, keepdims=True)
+    # v_r = (vx + w py, vy - w px, vz)
+    dvr_dp = w * np.array([[0.0, 1.0, 0.0], [-1.0, 0.0, 0.0], [0.0, 0.0, 0.0]])
+    return v_r, vv, np.sqrt(vv + speed_eps**2), dvr_dp
+
+
+def radius(inputs, derivs):
+    """radius = |p|, the distance from the planet centre."""
+    p = inputs["position"]
+    r = np.sqrt(np.sum(p * p, axis=-1))
+    out = {"radius": r}
+    return (out, None) if not derivs else (out, {("radius", "position"): p / r[..., None]})
+
+
+def relative_speed(inputs, derivs, rotation_rate, speed_eps=SPEED_EPS):
+    """speed = sqrt(|v - w x p|^2 + eps^2): the speed relative to the rotating planet (and
+    its air), regularized at rest as in ``aero_force``."""
+    v_r, _, s, dvr_dp = _relative(inputs["position"], inputs["velocity"], rotation_rate,
+                                  speed_eps)
+    out = {"speed": s[..., 0]}
+    if not derivs:
+        return out, None
+    ds_dvr = v_r / s
+    return out, {("speed", "velocity"): ds_dvr, ("speed", "position"): ds_dvr @ dvr_dp}
+
+
+def thrust_axis(inputs, derivs):
+    """thrust_direction = c / |c| of the control vector c, and its squared norm c . c.
+
+    The NLP controls c, any nonzero vector: a path constraint |c| = 1 at every node would
+    repeat itself at the nodes a compressed transcription shares between segments (too few
+    degrees of freedom); normalized here, the direction is exact whatever |c|, and a loose
+    band on c . c keeps c away from zero."""
+    c = inputs["thrust_vector"]
+    n2 = np.sum(c * c, axis=-1, keepdims=True)
+    n = np.sqrt(n2)
+    u = c / n
+    out = {"thrust_direction": u, "thrust_vector_norm": n2[..., 0]}
+    if not derivs:
+        return out, None
+    du = (_EYE3 - u[..., :, None] * u[..., None, :]) / n[..., None]
+    return out, {("thrust_direction", "thrust_vector"): du,
+                 ("thrust_vector_norm", "thrust_vector"): 2.0 * c}
+
+
 def aero_force(inputs, derivs, rotation_rate, speed_eps=SPEED_EPS):
     """Drag + lift vector, relative speed and dynamic pressure (module docstring)."""
     p = inputs["position"]
@@ -65,12 +114,7 @@ def aero_force(inputs, derivs, rotation_rate, speed_eps=SPEED_EPS):
     area = inputs["reference_area"][..., None]
     cla = inputs["lift_slope"][..., None]
     u = inputs["thrust_direction"]
-    w = rotation_rate
-
-    zero = 0.0 * p[..., 2]
-    v_r = vel - w * np.stack([-p[..., 1], p[..., 0], zero], axis=-1)
-    vv = np.sum(v_r * v_r, axis=-1, keepdims=True)
-    s = np.sqrt(vv + speed_eps**2)
+    v_r, vv, s, dvr_dp = _relative(p, vel, rotation_rate, speed_eps)
     uv = np.sum(u * v_r, axis=-1, keepdims=True)
     half_rs = 0.5 * rho * area
     drag_vec = -half_rs * cd * s * v_r
@@ -90,8 +134,6 @@ def aero_force(inputs, derivs, rotation_rate, speed_eps=SPEED_EPS):
     d_lift = ex(half_rs * cla) * (2.0 * u[..., :, None] * v_r[..., None, :]
                                   - v_r[..., :, None] * u[..., None, :] - ex(uv) * _EYE3)
     d_force_dvr = d_drag + d_lift
-    # dv_r/dp = -w [z]x: v_r = (vx + w py, vy - w px, vz)
-    dvr_dp = w * np.array([[0.0, 1.0, 0.0], [-1.0, 0.0, 0.0], [0.0, 0.0, 0.0]])
     ds_dvr = v_r / s
     jac = {
         ("aerodynamic_force", "velocity"): d_force_dvr,

@@ -186,3 +186,42 @@ def planar_to_cartesian(inputs, derivs, rotation_rate):
     if not derivs:
         return out, None
     return out, {(o, i): d for (o, i), d in jac.items() if i in _PLANAR}
+
+
+AT_REST_SPEED = 1.0e-3
+"""Below this relative speed [m/s] the flight-path angle and heading of a Cartesian state are
+undefined (on the pad): reported as vertical and as the heading of the first node above it."""
+
+
+def spherical_of_nodes(t, position, velocity, rotation_rate) -> dict:
+    """The spherical rotating states (``cartesian_to_spherical``) of Cartesian nodes, for
+    reports and plots: times (n,), positions and velocities (n, 3); at rest the flight path is
+    vertical and the heading the first moving node's (``AT_REST_SPEED``)."""
+    out, _ = cartesian_to_spherical(
+        {"time": np.asarray(t, dtype=float),
+         "position": np.reshape(np.asarray(position, dtype=float), (-1, 3)),
+         "velocity": np.reshape(np.asarray(velocity, dtype=float), (-1, 3))}, False,
+        rotation_rate)
+    rest = out["speed"] < AT_REST_SPEED
+    if np.any(rest):
+        out["flight_path_angle"] = np.where(rest, 0.5 * np.pi, out["flight_path_angle"])
+        moving = np.flatnonzero(~rest)
+        heading = out["heading"][moving[0]] if moving.size else 0.5 * np.pi
+        out["heading"] = np.where(rest, heading, out["heading"])
+    return out
+
+
+
+def thrust_angles(position, direction, heading) -> dict:
+    """Pitch (elevation above the local horizontal) and yaw offset (azimuth less the
+    velocity's ``heading``, wrapped to (-pi, pi]) of inertial thrust directions (n, 3) at
+    inertial positions (n, 3): the Cartesian control in the spherical phases' terms."""
+    p = np.reshape(np.asarray(position, dtype=float), (-1, 3))
+    u = np.reshape(np.asarray(direction, dtype=float), (-1, 3))
+    u = u / np.linalg.norm(u, axis=-1, keepdims=True)
+    lat = np.arctan2(p[:, 2], np.hypot(p[:, 0], p[:, 1]))
+    up, east, north = local_basis(np.arctan2(p[:, 1], p[:, 0]), lat)
+    pitch = np.arcsin(np.clip(np.sum(u * up, axis=-1), -1.0, 1.0))
+    azimuth = np.arctan2(np.sum(u * east, axis=-1), np.sum(u * north, axis=-1))
+    offset = (azimuth - np.asarray(heading, dtype=float) + np.pi) % (2.0 * np.pi) - np.pi
+    return {"pitch": pitch, "yaw_offset": offset}

@@ -188,8 +188,9 @@ def guess_flight(mission, rtol: float = 1e-8, values: dict | None = None) -> Mis
     given = lpo and (lpo[0].design.get("delta_theta_lpo_deg") is not None
                      and lpo[0].design["delta_theta_lpo_deg"].value is not None)
     # a free-control phase right after the lift-off is guessed with the same pitch-over
-    free_pitch_over = len(phases) > 1 and phases[0].kind == "vertical_liftoff" and \
-        phases[1].kind == "free_control"
+    free_pitch_over = (len(phases) > 1 and phases[0].kind == "vertical_liftoff" and
+                       phases[1].kind == "free_control") or (
+        not mission.in_flight and phases[0].frame == "cartesian")
     if not (lpo or free_pitch_over) or given or not drops:
         return propagate_mission(mission, rtol, values=values)
     stop = drops[0].after
@@ -257,7 +258,7 @@ def propagate_mission(mission, rtol: float = 1e-8, lpo: float | None = None,
             t_burnout = min([t_burnout] + [burnout[g] for g in spec.boosters
                                            if mission.plan.booster_phases(g)[-1] == i])
         events, t_stop = end_events(mission, spec, rhs, t, t_burnout, ix)
-        ode = mission.plan.ode(i)
+        ode = mission.plan.guess_ode(i)  # a Cartesian phase: guessed in spherical form
 
         ended = False
         for law, t_to, extra, vertical, n_end in laws(mission, spec, flown, t, y, t_burnout,

@@ -125,7 +125,9 @@ def laws(mission, spec, flown, t, y, t_burnout, t_stop, events, last_pitch, ix, 
     if y[kg] > math.radians(85.0):
         if y[kv] < PITCH_OVER_SPEED:  # thrust vertically up to the pitch-over speed
             fast = event(lambda t, y: y[kv] - PITCH_OVER_SPEED, 1.0)
-            yield PitchLaw("vertical_liftoff"), cap, [*events, fast], False, len(events)
+            # from rest (a Cartesian phase on the pad) the 1D rise form: the others divide
+            # by the speed
+            yield PitchLaw("vertical_liftoff"), cap, [*events, fast], y[kv] < 1.0, len(events)
             t = flown.t_end
         dth = lpo or shared_lpo(mission)
         for law, dt in (("linear_pitch_over", d["pitch_over_duration_s"].default),

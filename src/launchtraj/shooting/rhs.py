@@ -218,3 +218,17 @@ class AscentRHS:
             return chain.rates(values)
 
         return f
+
+    def cartesian(self, thrust_vector, throttle=None):
+        """f(t, y) of the inertial Cartesian EOM, y = (position (3), velocity (3), mass), with
+        the thrust along ``thrust_vector(t)`` (3,) and an optional ``throttle(t)``."""
+        chain, static = self.chain("ascent_cartesian"), self._static
+
+        def f(t, y):
+            values = dict(static, position=y[None, 0:3], velocity=y[None, 3:6], mass=y[6:7],
+                          thrust_vector=np.reshape(thrust_vector(t), (1, 3)))
+            if throttle is not None:
+                values["throttle"] = _a(throttle(t))
+            return chain.rates(values)
+
+        return f

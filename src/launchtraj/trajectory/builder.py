@@ -25,6 +25,7 @@ from launchtraj.phases.common import (
     PhaseEstimate,
     clustered_segment_ends,
 )
+from launchtraj.phases.cartesian import cartesian_phase
 from launchtraj.phases.free_control import free_control_phase
 
 AERO_PARAMETERS = ("reference_area", "drag_coefficient_scale")
@@ -115,6 +116,18 @@ def _make_phase(mission, i, spec, estimate, transcription, order, segments_facto
     ends = None if spec.segment_cluster == 1.0 else clustered_segment_ends(n,
                                                                          spec.segment_cluster)
     values = mission.phase_values(i)
+    if spec.frame == "cartesian":
+        stage = mission.vehicle.stage(spec.stage)
+        pl = env["planet"]
+        # the inertial speed's scale: the estimate's largest relative speed plus the pad's
+        v_max = max(estimate.initial["speed"], estimate.final["speed"]) + \
+            pl.rotation_rate * pl.radius
+        return cartesian_phase(estimate, values, num_segments=n, order=order,
+                               transcription=transcription, planet=pl,
+                               atmosphere=env["atmosphere"], drag_table=env["drag_table"],
+                               segment_ends=ends, throttle=spec.throttle == "free",
+                               throttle_min=stage.engine.throttle_min, air=air,
+                               speed_scale=v_max)
     if spec.kind == "free_control":
         stage = mission.vehicle.stage(spec.stage)
         return free_control_phase(estimate, values, num_segments=n, segment_ends=ends,
@@ -199,6 +212,11 @@ def _start(phase, mission, estimate):
     phase.set_time_options(fix_initial=True, initial_ref=None)
     phase.set_state_options("mass", fix_initial=False, lower=1.0,
                             ref=estimate.initial["mass"])
+    if mission.plan.phases[0].frame == "cartesian":
+        # on the pad at rest, or the given in-flight state (the guess sets the values)
+        for state in ("position", "velocity"):
+            phase.set_state_options(state, fix_initial=True)
+        return
     fixed = ("radius", "speed")
     if mission.in_flight:
         fixed = tuple(n for n in phase_states(mission, 0) if n != "mass" and not (
@@ -221,7 +239,7 @@ def _link(traj, phases, mission, i, with_mass: bool):
         for held in ("flight_path_angle", "longitude", "latitude"):
             if held in after:
                 phases[spec.name].set_state_options(held, fix_initial=True)
-        if spec.kind == "free_control":
+        if spec.kind == "free_control" and spec.frame != "cartesian":
             phases[spec.name].set_control_options("pitch", fix_initial=True)
     traj.link_phases([prev.name, spec.name], vars=["time", *shared])
     if mission.plan.ode(i - 1) == "ascent_3d_hold" and "heading" in after:
@@ -240,7 +258,7 @@ def _launch_azimuth(traj, phases, mission):
     beta = launch_azimuth(mission)
     kw = {"opt": False}
     if azimuth_free(mission):
-        dogleg = any(p.yaw == "free" for p in mission.plan.phases)
+        dogleg = any(p.out_of_plane for p in mission.plan.phases)
         half = np.deg2rad(DOGLEG_AZIMUTH_RANGE_DEG if dogleg else AZIMUTH_RANGE_DEG)
         kw = {"opt": True, "lower": beta - half, "upper": beta + half, "ref": 1.0}
     traj.add_parameter("launch_azimuth", val=beta, units="rad", static_target=False,
@@ -282,8 +300,8 @@ def _end(traj, phases, mission, i, spec):
     elif end == "apoapsis":
         phase.add_boundary_constraint("flight_path_angle", loc="final", equals=0.0,
                                       units="rad", ref=1.0e-2)
-    elif end in ("transfer", "orbit"):
-        _insertion(phase, mission, end)
+    elif end in ("transfer", "orbit") and spec.frame != "cartesian":
+        _insertion(phase, mission, end)  # a Cartesian phase's: trajectory.orbit_conditions
     _path_constraints(phase, mission, spec)
 
 

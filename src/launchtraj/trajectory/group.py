@@ -34,6 +34,7 @@ from launchtraj.phases.common import VEHICLE_PARAMETERS
 from launchtraj.shooting.flight import guess_flight
 from launchtraj.trajectory.boosters import add_booster_burnout, add_booster_propulsion
 from launchtraj.trajectory.builder import build_trajectory, stage_parameter
+from launchtraj.trajectory.frame_links import add_frame_links
 from launchtraj.trajectory.mass_budget import MassBudgetComp, stage_input
 from launchtraj.trajectory.orbit_conditions import add_orbit_conditions
 from launchtraj.trajectory.outputs import FlightFiguresComp, timeseries_length
@@ -98,14 +99,18 @@ class MissionTrajectoryGroup(om.Group):
                          flat_src_indices=True)
             self.connect(ts, f"mass_budget.final_mass:{p}", src_indices=[end],
                          flat_src_indices=True)
+        views = add_frame_links(self, m, traj)  # before the figures, which read the views
         self.add_subsystem("figures", FlightFiguresComp(
             planet_radius=float(m.planet.radius), phases=names),
             promotes_outputs=["*"])
         last = names[-1]
         end = timeseries_length(traj, last) - 1
         for src in ("radius", "speed", "flight_path_angle"):
-            self.connect(f"traj.{last}.timeseries.{src}", f"figures.{src}_end",
-                         src_indices=[end], flat_src_indices=True)
+            if last in views:  # a Cartesian last phase: its end's spherical view
+                self.connect(f"{views[last]}.{src}", f"figures.{src}_end")
+            else:
+                self.connect(f"traj.{last}.timeseries.{src}", f"figures.{src}_end",
+                             src_indices=[end], flat_src_indices=True)
         for p in names:
             self.connect(f"traj.{p}.timeseries.dynamic_pressure", f"figures.q:{p}")
         add_orbit_conditions(self, m, traj)

@@ -4,7 +4,9 @@ Every phase gets its start time and duration from the propagated phase, its stat
 nodes from solve_ivp's dense output (``phase.set_state_val(..., time_vals=node times)``, whose
 interpolation onto the state input nodes is then exact), its free controls at the node times
 (pitch from the propagated laws, throttle 1, clipped to the control bounds) and the guidance
-design parameters the propagation flew. Vehicle inputs are never touched: the model keeps the
+design parameters the propagation flew; a Cartesian phase the propagated spherical flight
+converted to the inertial frame, its thrust direction along the propagated pitch in the
+velocity's vertical plane (``cartesian_state``). Vehicle inputs are never touched: the model keeps the
 values it has (the defaults, or whatever a connected sizing model feeds).
 """
 
@@ -14,7 +16,10 @@ import numpy as np
 
 from launchtraj.mission.orbits import launch_azimuth
 from launchtraj.odes.wiring import FULL_STATES
+from launchtraj.physics import frames
 from launchtraj.trajectory.builder import phase_states
+
+SPHERICAL = ("radius", "longitude", "latitude", "speed", "flight_path_angle", "heading")
 
 
 def node_times(phase, t_initial: float, duration: float) -> np.ndarray:
@@ -51,6 +56,9 @@ def set_flight_guess(traj, mission, flight) -> None:
         phase.set_time_val(initial=t0, duration=duration, units="s")
         t = node_times(phase, t0, duration)
         y = flown.state(t)
+        if spec.frame == "cartesian":
+            _set_cartesian(phase, mission, t, y, row, flown.pitch(t))
+            continue
         for name in phase_states(mission, i):
             phase.set_state_val(name, y[row[name]], time_vals=t)
         if spec.kind == "free_control":
@@ -74,6 +82,33 @@ def set_flight_guess(traj, mission, flight) -> None:
         traj.set_parameter_val("launch_azimuth", launch_azimuth(mission))
 
 
+def cartesian_state(mission, t, y, row, pitch) -> tuple:
+    """Inertial position (n, 3), velocity (n, 3) and thrust direction (n, 3) of a propagated
+    spherical flight: states ``y`` (rows ``row``), times ``t``, pitch above the local
+    horizontal, the thrust in the velocity's vertical plane (``physics.frames``)."""
+    w = mission.planet.rotation_rate
+    sph = {n: np.asarray(y[row[n]], dtype=float) for n in SPHERICAL}
+    sph["time"] = np.asarray(t, dtype=float)
+    cart, _ = frames.spherical_to_cartesian(sph, False, w)
+    up, east, north = frames.local_basis(sph["longitude"] + w * sph["time"], sph["latitude"])
+    col = (lambda a: np.asarray(a, dtype=float)[:, None])
+    psi = sph["heading"]
+    u = col(np.cos(pitch)) * (col(np.sin(psi)) * east + col(np.cos(psi)) * north) + \
+        col(np.sin(pitch)) * up
+    return cart["position"], cart["velocity"], u
+
+
+def _set_cartesian(phase, mission, t, y, row, pitch) -> None:
+    """A Cartesian phase's states and thrust direction from the propagation."""
+    pos, vel, u = cartesian_state(mission, t, y, row, pitch)
+    phase.set_state_val("position", pos, time_vals=t, units="m")
+    phase.set_state_val("velocity", vel, time_vals=t, units="m/s")
+    phase.set_state_val("mass", y[row["mass"]], time_vals=t)
+    _set_control(phase, "thrust_vector", u, t)
+    if mission.plan.phases[mission.plan.names.index(phase.name)].throttle == "free":
+        _set_control(phase, "throttle", np.ones_like(t), t)
+
+
 def model_values(prob, group, prefix: str = "") -> dict:
     """The vehicle quantities the set-up model has now (``shooting.flight.vehicle_values``
     layout), read from the group's promoted inputs: what a connected sizing model feeds."""
@@ -89,8 +124,14 @@ def model_values(prob, group, prefix: str = "") -> dict:
         stages[s.name] = {q: val(f"{s.name}:{q}") for q in VEHICLE_PARAMETERS}
         stages[s.name]["dry_mass"] = val(f"{s.name}:dry_mass")
         stages[s.name]["propellant_mass"] = val(f"{s.name}:propellant_mass")
+    boosters = {}
+    for b in m.vehicle.boosters:
+        boosters[b.name] = {q: val(f"{b.name}:{q}") for q in (
+            "isp", "mass_flow_max", "nozzle_exit_area", "engine_count", "reference_area",
+            "dry_mass", "propellant_mass")}
     fairing = val("fairing_mass") if m.vehicle.fairing else 0.0
-    return {"stages": stages, "payload_mass": val("payload_mass"), "fairing_mass": fairing}
+    return {"stages": stages, "boosters": boosters, "payload_mass": val("payload_mass"),
+            "fairing_mass": fairing}
 
 
 def set_model_guess(prob, group, prefix: str = "") -> None:

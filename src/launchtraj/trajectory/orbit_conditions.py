@@ -26,13 +26,13 @@ import openmdao.api as om
 from launchtraj.components.frames.spherical_to_cartesian import SphericalToCartesianComp
 from launchtraj.components.orbit.angle_error import AngleErrorComp
 from launchtraj.components.orbit.orbital_elements import OrbitalElementsComp
-from launchtraj.mission.orbits import flies_transfer, orbit_invariants
+from launchtraj.mission.orbits import final_target, flies_transfer, orbit_invariants
 from launchtraj.trajectory.outputs import timeseries_length
 
 SPHERICAL = ("time", "radius", "longitude", "latitude", "speed", "flight_path_angle", "heading")
 
 
-INVARIANT_REFS = {"specific_energy": 1.0e5, "angular_momentum": 1.0e7}
+INVARIANT_REFS = {"specific_energy": 1.0e5, "angular_momentum": 1.0e7, "cos_inclination": 1.0e-3}
 """Constraint refs [m^2/s^2, m^2/s] of a free insertion's invariants (of ~3e7 and ~5e10): the
 changes that the perigee insertion's refs (1 km of radius, 10 m/s of speed) make in them,
 dE = v dv + mu / r^2 dr ~ 1e5 and dh = v dr + r dv ~ 7e7, so that neither form weighs the
@@ -53,9 +53,15 @@ def conditions(mission) -> list[tuple[str, str, float]]:
     if t.raan_deg is not None and site.launch_sidereal_angle_deg is not None:
         out.append((names[-1], "raan",
                     math.radians(t.raan_deg - site.launch_sidereal_angle_deg) % (2 * math.pi)))
-    if t.insertion_point == "free":
-        for element, value in orbit_invariants(t, mission.planet).items():
+    cartesian = mission.plan.ode(mission.plan.names.index(insertion)) == "ascent_cartesian"
+    if t.insertion_point == "free" or cartesian:
+        # a Cartesian insertion always holds the invariants (its perigee: the radius too,
+        # ``add_orbit_conditions``), and the inclination by its cosine
+        orbit = final_target(mission) if cartesian else t
+        for element, value in orbit_invariants(orbit, mission.planet).items():
             out.append((insertion, element, value))
+    if cartesian and t.inclination_deg is not None:
+        out.append((insertion, "cos_inclination", math.cos(math.radians(t.inclination_deg))))
     return out
 
 
@@ -68,8 +74,10 @@ def add_orbit_conditions(group, mission, traj) -> None:
         by_phase.setdefault(phase, []).append((element, target))
     for phase, wanted in by_phase.items():
         sub = om.Group()
-        sub.add_subsystem("cartesian", SphericalToCartesianComp(num_nodes=1, planet=planet),
-                          promotes=["*"])
+        cartesian = mission.plan.ode(mission.plan.names.index(phase)) == "ascent_cartesian"
+        if not cartesian:
+            sub.add_subsystem("cartesian", SphericalToCartesianComp(num_nodes=1, planet=planet),
+                              promotes=["*"])
         sub.add_subsystem("elements", OrbitalElementsComp(num_nodes=1, planet=planet),
                           promotes=["*"])
         name = f"orbit_at_{phase}"
@@ -88,11 +96,28 @@ def add_orbit_conditions(group, mission, traj) -> None:
                             (f"{element}_cos_error", {"lower": 0.0})]
         group.add_subsystem(name, sub)
         end = timeseries_length(traj, phase) - 1
-        for state in SPHERICAL:
-            group.connect(f"traj.{phase}.timeseries.{state}", f"{name}.{state}",
-                          src_indices=[end], flat_src_indices=True)
+        if cartesian:
+            for vec in ("position", "velocity"):
+                group.connect(f"traj.{phase}.timeseries.{vec}", f"{name}.{vec}",
+                              src_indices=[3 * end + k for k in range(3)],
+                              flat_src_indices=True)
+            _cartesian_perigee(group, mission, phase, end)
+        else:
+            for state in SPHERICAL:
+                group.connect(f"traj.{phase}.timeseries.{state}", f"{name}.{state}",
+                              src_indices=[end], flat_src_indices=True)
         for output, kw in constraints:
             group.add_constraint(f"{name}.{output}", **kw)
+
+
+def _cartesian_perigee(group, mission, phase, end) -> None:
+    """A Cartesian insertion at the perigee of an eccentric target: the radius there (with the
+    invariants, the state is the perigee's). A circular target's invariants alone fix it."""
+    t = final_target(mission)
+    if t.insertion_point == "free" or t.perigee_altitude == t.apogee_altitude:
+        return
+    group.add_constraint(f"traj.{phase}.timeseries.radius", indices=[end], flat_indices=True,
+                         equals=mission.planet.radius + t.perigee_altitude, ref=1.0e3)
 
 
 def launch_sidereal_angle(mission, raan_x: float) -> float | None:

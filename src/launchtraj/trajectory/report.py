@@ -109,7 +109,7 @@ def report_text(s: dict) -> str:
     for stage, p in s["propellant_kg"].items():
         lines.append(f"  stage {stage}: propellant load {p['load']:.1f} kg, burned "
                      f"{p['used']:.1f} kg")
-    for group, b in s["boosters"].items():
+    for group, b in s.get("boosters", {}).items():
         lines.append(f"  boosters {group}: {b['count']} x {b['load']:.1f} kg burned from "
                      f"{b['ignition_time']:.2f} s, {b['count']} x {b['dry_mass']:.1f} kg dropped "
                      f"at {b['drop_time']:.2f} s")
@@ -141,7 +141,8 @@ def history(result: dict, mission) -> dict:
     """The plotted history: every phase's timeseries, phase ends, separations and jettisons."""
     names = list(mission.plan.names)
     hist = plots.collocation_history(result["prob"], names,
-                                     planet_radius=float(mission.planet.radius))
+                                     planet_radius=float(mission.planet.radius),
+                                     rotation_rate=float(mission.planet.rotation_rate))
     events = []
     for d in result["drops"]:
         t = result["phases"][d["after"]]["t_end"]

@@ -64,15 +64,22 @@ def phase_table(prob, mission, prefix: str = "traj") -> dict:
     """Per ascent phase: stage, kind, end event, start/end time, start/end state (every state
     it has) and ``design`` (the optimized guidance values: ``_phase_design``)."""
     from launchtraj.trajectory.builder import phase_states
+    from launchtraj.trajectory.frame_links import phase_spherical
 
     out, previous = {}, None
     for i, spec in enumerate(mission.plan.phases):
         ts = f"{prefix}.{spec.name}.timeseries"
-        row = {"stage": spec.stage, "kind": spec.kind, "end": spec.end,
+        row = {"stage": spec.stage, "kind": spec.kind, "end": spec.end, "frame": spec.frame,
                "t_start": _val(prob, f"{ts}.time", 0), "t_end": _val(prob, f"{ts}.time", -1)}
-        for state in phase_states(mission, i):
-            row[f"{state}_start"] = _val(prob, f"{ts}.{state}", 0)
-            row[f"{state}_end"] = _val(prob, f"{ts}.{state}", -1)
+        states = phase_states(mission, i)
+        if spec.frame == "cartesian":  # its spherical view (frame_links.phase_spherical)
+            sph = phase_spherical(prob, mission, i, prefix)
+            states = [n for n in sph if n != "time"]
+        for state in states:
+            series = sph[state] if spec.frame == "cartesian" else \
+                np.ravel(prob.get_val(f"{ts}.{state}"))
+            row[f"{state}_start"] = float(series[0])
+            row[f"{state}_end"] = float(series[-1])
         row["design"] = _phase_design(prob, spec, prefix, previous)
         out[spec.name] = row
         previous = spec
@@ -182,6 +189,7 @@ def _launch_azimuth(prob, mission, phases):
         return None
     if any(mission.plan.ode(i) == "ascent_3d_hold" for i in range(len(mission.plan.phases))):
         return _val(prob, "traj.parameter_vals:launch_azimuth")
+    # a Cartesian first phase from the pad: the heading of its first moving node
     return next(p["heading_start"] for p in phases.values() if "heading_start" in p)
 
 
@@ -190,12 +198,13 @@ def _insertion_argument_of_perigee(prob, mission) -> float:
     from launchtraj.trajectory import verify as verification
     from launchtraj.trajectory.orbit_conditions import conditions
 
+    from launchtraj.trajectory.frame_links import phase_spherical
+
     phase = next(p for p, element, _ in conditions(mission) if element == "argument_of_perigee")
-    ts = f"traj.{phase}.timeseries"
-    state = {k: _val(prob, f"{ts}.{k}", -1) for k in ("radius", "longitude", "latitude",
-                                                       "speed", "flight_path_angle", "heading")}
+    sph = phase_spherical(prob, mission, mission.plan.names.index(phase))
+    state = {k: float(v[-1]) for k, v in sph.items()}
     return verification.spherical_orbit(state, mission.planet,
-                                        _val(prob, f"{ts}.time", -1))["argument_of_perigee_deg"]
+                                        state["time"])["argument_of_perigee_deg"]
 
 
 def solve_file(mission_file, segments_factor: float = 1.0, recorder=None,
@@ -221,10 +230,15 @@ def _final_errors(prob, mission, final, t_end):
         return errors, tolerances, verification.planar_orbit(final, mission.planet)
     orbit = verification.spherical_orbit(final, mission.planet, t_end)
     t = mission.target
-    if free_insertion(mission, "orbit"):  # anywhere on the eccentric target: its apsides
-        errors = {"perigee_altitude": orbit["perigee_altitude"] - t.perigee_altitude,
-                  "apogee_altitude": orbit["apogee_altitude"] - t.apogee_altitude}
+    cartesian = mission.plan.phases[-1].frame == "cartesian"
+    if free_insertion(mission, "orbit") or cartesian:  # the orbit's apsides
+        target = final_target(mission)
+        errors = {"perigee_altitude": orbit["perigee_altitude"] - target.perigee_altitude,
+                  "apogee_altitude": orbit["apogee_altitude"] - target.apogee_altitude}
         tolerances = {"perigee_altitude": 1.0, "apogee_altitude": 1.0}
+        if cartesian and not free_insertion(mission, "orbit"):  # and where: at the perigee
+            errors["radius"] = final["radius"] - ins["radius"]
+            tolerances["radius"] = CONVERGED_TOLERANCES["radius"]
     else:
         last = f"traj.{mission.plan.names[-1]}.timeseries"
         errors = {"radius": final["radius"] - ins["radius"],

@@ -24,6 +24,7 @@ from launchtraj.physics import frames, orbit
 from launchtraj.shooting.flight import VERTICAL, Form, stage_rhs
 from launchtraj.shooting.rhs import PitchLaw
 from launchtraj.trajectory.builder import phase_parameter
+from launchtraj.trajectory.frame_links import phase_spherical
 
 
 def planar_orbit(final: dict, planet) -> dict:
@@ -96,7 +97,8 @@ def verify_flight(prob, mission, rtol: float = 1e-10) -> dict:
     last = f"traj.{names[-1]}.timeseries"
     m0 = float(_series(prob, f"traj.{names[0]}.timeseries.mass")[0])
     m_f = float(_series(prob, f"{last}.mass")[-1])
-    lon_f = float(_series(prob, f"{last}.longitude")[-1])
+    end = phase_spherical(prob, mission, len(names) - 1)
+    lon_f = float(end["longitude"][-1])
     ins = target.insertion(mission.planet)
     lon_0 = np.deg2rad(mission.launch_site.longitude_deg) if mission.plan.dimensions == 3 \
         else 0.0
@@ -104,7 +106,7 @@ def verify_flight(prob, mission, rtol: float = 1e-10) -> dict:
              "flight_path_angle": 0.5 * np.pi, "heading": 0.5 * np.pi,
              "mass": max(m0 - m_f, 1.0), "longitude": max(abs(lon_f - lon_0), 1e-6)}
     if mission.plan.dimensions == 3:
-        lat = _series(prob, f"{last}.latitude")
+        lat = end["latitude"]
         scale["latitude"] = max(abs(lat[-1] - np.deg2rad(mission.launch_site.latitude_deg)),
                                 1e-3)
     full = FULL_STATES[mission.plan.dimensions]
@@ -118,6 +120,12 @@ def verify_flight(prob, mission, rtol: float = 1e-10) -> dict:
                                    f"{phase_parameter(mission, i, q)}")[0])
                   for q in VEHICLE_PARAMETERS}
         rhs = stage_rhs(mission, values, spec.kind == "coast")
+        if spec.frame == "cartesian":
+            t_int, states, per_phase[spec.name], n = _cartesian(prob, mission, i, rhs, rtol,
+                                                                scale)
+            histories[spec.name] = (t_int, states)
+            nfev += n
+            continue
         t = _series(prob, f"{ts}.time")
         t0, t1 = float(t[0]), float(t[-1])
         ode = mission.plan.ode(i)
@@ -146,3 +154,26 @@ def verify_flight(prob, mission, rtol: float = 1e-10) -> dict:
     worst = max(max(v.values()) for v in per_phase.values())
     return {"worst": worst, "per_phase": per_phase, "final": per_phase[names[-1]],
             "histories": histories, "nfev": nfev}
+
+
+def _cartesian(prob, mission, i, rhs, rtol, scale):
+    """Re-integrate Cartesian phase ``i`` on the kernels with its collocated thrust vector
+    (and throttle); the mismatch of its end's spherical view against the collocated one's.
+    Returns (t, full spherical states, {state: relative mismatch}, nfev)."""
+    spec = mission.plan.phases[i]
+    ts = f"traj.{spec.name}.timeseries"
+    t = _series(prob, f"{ts}.time")
+    pos, vel = (np.reshape(prob.get_val(f"{ts}.{v}"), (-1, 3)) for v in ("position", "velocity"))
+    mass = _series(prob, f"{ts}.mass")
+    direction = _spline(t, np.reshape(prob.get_val(f"{ts}.thrust_vector"), (-1, 3)))
+    throttle = _spline(t, _series(prob, f"{ts}.throttle")) if spec.throttle == "free" else None
+    y0 = np.concatenate([pos[0], vel[0], mass[:1]])
+    res = solve_ivp(rhs.cartesian(direction, throttle), (float(t[0]), float(t[-1])), y0,
+                    method="DOP853", rtol=rtol, atol=1e-9)
+    flown = frames.spherical_of_nodes(res.t, res.y[0:3].T, res.y[3:6].T,
+                                      mission.planet.rotation_rate)
+    flown["mass"] = res.y[6]
+    colloc = phase_spherical(prob, mission, i)
+    full = FULL_STATES[3]
+    mismatch = {s: abs(float(flown[s][-1]) - float(colloc[s][-1])) / scale[s] for s in full}
+    return res.t, np.array([flown[s] for s in full]), mismatch, res.nfev
