@@ -115,6 +115,19 @@ class Engine(Section):
         return float(self._thrust(pressure_pa)["thrust"][0])
 
 
+def _engine_values(unit) -> dict:
+    """The engine and area quantities of the ODE of a stage or one booster (``unit``)."""
+    e = unit.engine
+    return {"isp": e.isp_vacuum_s, "mass_flow_max": e.mass_flow_max_kg_s,
+            "nozzle_exit_area": e.nozzle_exit_area_m2, "engine_count": float(e.count),
+            "reference_area": unit.reference_area_m2}
+
+
+def _mass_flow(unit) -> float:
+    """Full-throttle mass flow of all the engines of a stage or one booster [kg/s]."""
+    return unit.engine.count * unit.engine.mass_flow_max_kg_s
+
+
 class Stage(Section):
     """A stage: masses, reference area, engines."""
 
@@ -152,20 +165,17 @@ class Stage(Section):
 
     def ode_values(self) -> dict:
         """The ODE's vehicle quantities (``phases.common.VEHICLE_PARAMETERS``), SI."""
-        e = self.engine
-        return {"isp": e.isp_vacuum_s, "mass_flow_max": e.mass_flow_max_kg_s,
-                "nozzle_exit_area": e.nozzle_exit_area_m2, "engine_count": float(e.count),
-                "reference_area": self.reference_area_m2, "drag_coefficient_scale": self.drag_scale}
+        return {**_engine_values(self), "drag_coefficient_scale": self.drag_scale}
 
     @property
     def mass_flow_max_kg_s(self) -> float:
         """Full-throttle mass flow of all engines [kg/s]."""
-        return self.engine.count * self.engine.mass_flow_max_kg_s
+        return _mass_flow(self)
 
     @property
     def burn_time_s(self) -> float:
         """Full-throttle time to burn the propellant load [s]."""
-        return self.propellant_mass_kg / self.mass_flow_max_kg_s
+        return self.propellant_mass_kg / _mass_flow(self)
 
     @property
     def propellant_bounds(self) -> tuple[float, float | None]:
@@ -197,12 +207,12 @@ class BoosterGroup(Section):
     @property
     def mass_flow_max_kg_s(self) -> float:
         """Full-thrust mass flow of one booster [kg/s]."""
-        return self.engine.count * self.engine.mass_flow_max_kg_s
+        return _mass_flow(self)
 
     @property
     def burn_time_s(self) -> float:
-        """Time to burn out at full thrust [s] (``physics.propulsion.burn_time``)."""
-        return self.propellant_mass_kg / self.mass_flow_max_kg_s
+        """Time to burn out at full thrust [s] (``physics.propulsion.burnout_error``)."""
+        return self.propellant_mass_kg / _mass_flow(self)
 
     @property
     def gross_mass_kg(self) -> float:
@@ -211,10 +221,7 @@ class BoosterGroup(Section):
 
     def ode_values(self) -> dict:
         """One booster's ODE quantities (``Stage.ode_values`` without the drag scale)."""
-        e = self.engine
-        return {"isp": e.isp_vacuum_s, "mass_flow_max": e.mass_flow_max_kg_s,
-                "nozzle_exit_area": e.nozzle_exit_area_m2, "engine_count": float(e.count),
-                "reference_area": self.reference_area_m2}
+        return _engine_values(self)
 
 
 class Fairing(Section):
