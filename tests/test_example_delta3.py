@@ -102,3 +102,13 @@ def test_grid_convergence(example):
     assert fine["converged"], fine["ipopt_message"]
     change = abs(fine["objective"][1] - s["objective"]["value"]) / s["objective"]["value"]
     assert change < 5.0e-4
+
+
+def test_guidance_laws_cost_against_free_thrust_direction(example):
+    """The same vehicle with its first stage on guidance laws (a restriction of the controls):
+    converged, on the orbit, and below the free-control optimum (measured: 7384.07 kg)."""
+    s, _ = example
+    guided = solve(load(SCRIPT.with_name("delta3_gto_guidance.toml")).mission, verify=False)
+    assert guided["converged"], guided["ipopt_message"]
+    assert guided["objective"][1] < s["objective"]["value"] < PUBLISHED["final_mass"]
+    assert abs(guided["orbit"]["argument_of_perigee_deg"] - 130.5) < 1e-3
