@@ -7,8 +7,9 @@ per phase, K = 7, 13, 27). The library solves two mission files with every free-
 on K segments: ``delta3_gto.toml`` in spherical states, with a short vertical lift-off (3
 segments) and the thrust holding the launch azimuth until the first drop, and
 ``delta3_gto_cartesian.toml``, the published inertial Cartesian form from the pad, the same
-problem as the peer's (``delta3_casadi.solve_delta3(K)``). Timed: build + solve from each side's automatic guess, imports
-and one warm-up excluded; medians of ``--repeats`` (3), alternating per size.
+problem as the peer's (``delta3_casadi.solve_delta3(K)``). Timed: build + solve from each
+side's automatic guess, imports and one warm-up excluded; medians of ``--repeats`` (3),
+alternating per size.
 
 Run::
 

@@ -162,8 +162,9 @@ def stage_rhs(mission, values: dict, coast: bool = False) -> AscentRHS:
 def vehicle_values(mission) -> dict:
     """The vehicle quantities a propagation flies with: per stage its ODE values
     (``Stage.ode_values``) plus ``dry_mass`` and ``propellant_mass`` [kg]; ``payload_mass``,
-    ``fairing_mass`` [kg]; per booster group the same (one booster's). A model's own values (an MDAO sizing model's) replace these through
-    ``values=`` of ``guess_flight`` / ``propagate_mission``."""
+    ``fairing_mass`` [kg]; per booster group the same (one booster's). A model's own values
+    (an MDAO sizing model's) replace these through ``values=`` of ``guess_flight`` /
+    ``propagate_mission``."""
     v = mission.vehicle
     stages = {s.name: {**s.ode_values(), "dry_mass": s.dry_mass_kg,
                        "propellant_mass": s.propellant_mass_kg} for s in v.stages}
@@ -177,8 +178,9 @@ def guess_flight(mission, rtol: float = 1e-8, values: dict | None = None) -> Mis
     """The propagation that seeds a mission's collocation (module docstring).
 
     When the plan has a pitch-over (a linear pitch-over whose angle the mission leaves to the
-    default, or a free-control phase after the lift-off) and a stage separates, the angle is chosen (bisection within its bounds) so that the flight-path angle
-    at the first separation is ``SEPARATION_FLIGHT_PATH_ANGLE``: the seed's 1.77 deg suits the
+    default, or a free-control or Cartesian phase starting vertical) and a stage separates, the
+    angle is chosen (bisection within its bounds) so that the flight-path angle at the first
+    separation is ``SEPARATION_FLIGHT_PATH_ANGLE``: the seed's 1.77 deg suits the
     seed vehicle's thrust-to-weight only, and a lofted first stage leaves an upper stage no
     propellant to reach orbit with.
     """

@@ -9,9 +9,13 @@ so a sizing model can connect to them:
   [m**2], ``<stage>:engine_count``, ``<stage>:reference_area`` [m**2],
   ``<stage>:drag_coefficient_scale``, ``<stage>:dry_mass`` [kg], ``<stage>:propellant_mass``
   [kg];
+- per booster group (one booster's) ``<group>:isp``, ``<group>:mass_flow_max``,
+  ``<group>:nozzle_exit_area``, ``<group>:engine_count``, ``<group>:reference_area``,
+  ``<group>:dry_mass``, ``<group>:propellant_mass`` (``trajectory.boosters``);
 - ``payload_mass`` [kg], and ``fairing_mass`` [kg] with a fairing.
 
 Outputs: ``gross_liftoff_mass``, ``total_propellant_mass``, ``delivered_payload_mass``,
+``final_mass``, ``<group>:burnout_error`` [s],
 ``<stage>:propellant_used`` and ``<stage>:propellant_margin`` [kg], ``final_altitude`` [m],
 ``final_speed`` [m/s], ``final_flight_path_angle`` [rad], ``max_dynamic_pressure`` [Pa] (KS).
 Inside, the group declares the trajectory's constraints (collocation defects, linkages, ends,

@@ -6,8 +6,8 @@ interpolation onto the state input nodes is then exact), its free controls at th
 (pitch from the propagated laws, throttle 1, clipped to the control bounds) and the guidance
 design parameters the propagation flew; a Cartesian phase the propagated spherical flight
 converted to the inertial frame, its thrust direction along the propagated pitch in the
-velocity's vertical plane (``cartesian_state``). Vehicle inputs are never touched: the model keeps the
-values it has (the defaults, or whatever a connected sizing model feeds).
+velocity's vertical plane (``cartesian_state``). Vehicle inputs are never touched: the model
+keeps the values it has (the defaults, or whatever a connected sizing model feeds).
 """
 
 from __future__ import annotations
