@@ -11,7 +11,6 @@ time as the other phases (``phases.common``).
 from __future__ import annotations
 
 import dymos as dm
-import numpy as np
 
 from launchtraj.constants import EARTH, Planet
 from launchtraj.odes.ascent_cartesian import AscentCartesianODE
@@ -71,8 +70,3 @@ def cartesian_phase(estimate: PhaseEstimate, vehicle: dict, num_segments: int = 
         phase.add_timeseries_output(name, units=units)
     return phase
 
-
-def unit(vectors) -> np.ndarray:
-    """Rows of ``vectors`` (n, 3) scaled to unit length."""
-    v = np.asarray(vectors, dtype=float)
-    return v / np.linalg.norm(v, axis=-1, keepdims=True)

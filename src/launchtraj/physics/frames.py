@@ -103,7 +103,8 @@ def spherical_to_cartesian(inputs, derivs, rotation_rate):
     return out, jac
 
 
-_SPHERICAL = ("radius", "longitude", "latitude", "speed", "flight_path_angle", "heading")
+SPHERICAL_STATES = ("radius", "longitude", "latitude", "speed", "flight_path_angle", "heading")
+"""The spherical rotating state, in the order of the conversions."""
 
 
 def cartesian_to_spherical(inputs, derivs, rotation_rate):
@@ -156,15 +157,15 @@ def cartesian_to_spherical(inputs, derivs, rotation_rate):
     }
     # Velocity angles and speed: implicit-function theorem, d(spherical)/d(p, v) = J^-1 with J
     # the forward jacobian; they do not depend on time (the local basis follows p).
-    fwd_in = {"time": t, **{k: out[k] for k in _SPHERICAL}}
+    fwd_in = {"time": t, **{k: out[k] for k in SPHERICAL_STATES}}
     _, fj = spherical_to_cartesian(fwd_in, True, rotation_rate)
     jmat = np.concatenate([
         np.concatenate([fj[("position", k)][..., None] if ("position", k) in fj
-                        else zero3[..., None] for k in _SPHERICAL], axis=-1),
-        np.concatenate([fj[("velocity", k)][..., None] for k in _SPHERICAL], axis=-1),
+                        else zero3[..., None] for k in SPHERICAL_STATES], axis=-1),
+        np.concatenate([fj[("velocity", k)][..., None] for k in SPHERICAL_STATES], axis=-1),
     ], axis=-2)
     jinv = np.linalg.inv(jmat)
-    for i, k in enumerate(_SPHERICAL[3:], start=3):
+    for i, k in enumerate(SPHERICAL_STATES[3:], start=3):
         jac[(k, "position")] = jinv[..., i, :3]
         jac[(k, "velocity")] = jinv[..., i, 3:]
     return out, jac

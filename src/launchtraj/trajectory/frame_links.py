@@ -23,7 +23,7 @@ from launchtraj.odes.wiring import STATE_UNITS, STATES
 from launchtraj.physics import frames
 from launchtraj.trajectory.outputs import timeseries_length
 
-SPHERICAL = ("radius", "longitude", "latitude", "speed", "flight_path_angle", "heading")
+SPHERICAL = frames.SPHERICAL_STATES
 LINK_REFS = {"radius": 1.0e2, "longitude": 1.0e-5, "latitude": 1.0e-5, "speed": 1.0,
              "flight_path_angle": 1.0e-4, "heading": 1.0e-4, "position": 1.0e2,
              "velocity": 1.0}

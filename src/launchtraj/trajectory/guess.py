@@ -19,8 +19,6 @@ from launchtraj.odes.wiring import FULL_STATES
 from launchtraj.physics import frames
 from launchtraj.trajectory.builder import phase_states
 
-SPHERICAL = ("radius", "longitude", "latitude", "speed", "flight_path_angle", "heading")
-
 
 def node_times(phase, t_initial: float, duration: float) -> np.ndarray:
     """Times of all of a set-up phase's nodes (unique, ascending) for a given time span."""
@@ -57,7 +55,7 @@ def set_flight_guess(traj, mission, flight) -> None:
         t = node_times(phase, t0, duration)
         y = flown.state(t)
         if spec.frame == "cartesian":
-            _set_cartesian(phase, mission, t, y, row, flown.pitch(t))
+            _set_cartesian(phase, spec, mission, t, y, row, flown.pitch(t))
             continue
         for name in phase_states(mission, i):
             phase.set_state_val(name, y[row[name]], time_vals=t)
@@ -87,7 +85,7 @@ def cartesian_state(mission, t, y, row, pitch) -> tuple:
     spherical flight: states ``y`` (rows ``row``), times ``t``, pitch above the local
     horizontal, the thrust in the velocity's vertical plane (``physics.frames``)."""
     w = mission.planet.rotation_rate
-    sph = {n: np.asarray(y[row[n]], dtype=float) for n in SPHERICAL}
+    sph = {n: np.asarray(y[row[n]], dtype=float) for n in frames.SPHERICAL_STATES}
     sph["time"] = np.asarray(t, dtype=float)
     cart, _ = frames.spherical_to_cartesian(sph, False, w)
     up, east, north = frames.local_basis(sph["longitude"] + w * sph["time"], sph["latitude"])
@@ -98,14 +96,14 @@ def cartesian_state(mission, t, y, row, pitch) -> tuple:
     return cart["position"], cart["velocity"], u
 
 
-def _set_cartesian(phase, mission, t, y, row, pitch) -> None:
+def _set_cartesian(phase, spec, mission, t, y, row, pitch) -> None:
     """A Cartesian phase's states and thrust direction from the propagation."""
     pos, vel, u = cartesian_state(mission, t, y, row, pitch)
     phase.set_state_val("position", pos, time_vals=t, units="m")
     phase.set_state_val("velocity", vel, time_vals=t, units="m/s")
     phase.set_state_val("mass", y[row["mass"]], time_vals=t)
     _set_control(phase, "thrust_vector", u, t)
-    if mission.plan.phases[mission.plan.names.index(phase.name)].throttle == "free":
+    if spec.throttle == "free":
         _set_control(phase, "throttle", np.ones_like(t), t)
 
 

@@ -27,13 +27,16 @@ from launchtraj.components.frames.spherical_to_cartesian import SphericalToCarte
 from launchtraj.components.orbit.angle_error import AngleErrorComp
 from launchtraj.components.orbit.orbital_elements import OrbitalElementsComp
 from launchtraj.mission.orbits import final_target, flies_transfer, orbit_invariants
+from launchtraj.physics import frames
 from launchtraj.trajectory.outputs import timeseries_length
 
-SPHERICAL = ("time", "radius", "longitude", "latitude", "speed", "flight_path_angle", "heading")
+SPHERICAL = ("time", *frames.SPHERICAL_STATES)
 
 
 INVARIANT_REFS = {"specific_energy": 1.0e5, "angular_momentum": 1.0e7, "cos_inclination": 1.0e-3}
-"""Constraint refs [m^2/s^2, m^2/s] of a free insertion's invariants (of ~3e7 and ~5e10): the
+"""Constraint refs of the elements held directly (not through ``AngleErrorComp``): a free or
+Cartesian insertion's invariants [m^2/s^2, m^2/s] (of ~3e7 and ~5e10) and a Cartesian
+insertion's cos(i). The invariants' refs are the
 changes that the perigee insertion's refs (1 km of radius, 10 m/s of speed) make in them,
 dE = v dv + mu / r^2 dr ~ 1e5 and dh = v dr + r dv ~ 7e7, so that neither form weighs the
 orbit more than the other. With 1e3 / 1e4 the Delta III-like GTO ascent started 9e5 (scaled)
